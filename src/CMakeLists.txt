@@ -1,0 +1,13 @@
+add_subdirectory(core)
+add_subdirectory(shapes)
+add_subdirectory(surface)
+add_subdirectory(curvature)
+add_subdirectory(spatial)
+add_subdirectory(io)
+
+add_library(octometric_octometric INTERFACE)
+add_library(octometric::octometric ALIAS octometric_octometric)
+set_target_properties(octometric_octometric PROPERTIES EXPORT_NAME octometric)
+target_link_libraries(octometric_octometric INTERFACE octometric::core octometric::shapes
+  octometric::surface octometric::curvature octometric::spatial octometric::io)
+install(TARGETS octometric_octometric EXPORT octometricTargets)

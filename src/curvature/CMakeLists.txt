@@ -1,0 +1,2 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+octometric_module(curvature SOURCES ${sources} DEPENDS octometric::surface)

@@ -1,0 +1,4 @@
+# The only module that includes VTK.
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+octometric_module(io SOURCES ${sources} DEPENDS octometric::surface octometric::curvature
+                  PRIVATE_DEPENDS ${VTK_LIBRARIES})

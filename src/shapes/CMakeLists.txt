@@ -1,0 +1,1 @@
+octometric_module(shapes SOURCES shapes.cpp DEPENDS octometric::surface)

@@ -1,0 +1,29 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(octometric_test_main STATIC test_main.cpp)
+target_link_libraries(octometric_test_main PUBLIC Catch2::Catch2 octometric::octometric)
+target_include_directories(octometric_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(octometric_test_main PUBLIC
+  OCTOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  OCTOMETRIC_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models")
+
+# One Catch2 executable per stage folder, test files mirroring src/<stage>/.
+function(octometric_stage_tests stage)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${stage} ${sources})
+  target_link_libraries(test_${stage} PRIVATE octometric_test_main octometric_warnings)
+  catch_discover_tests(test_${stage} TEST_PREFIX "${stage}: "
+                       PROPERTIES LABELS "${stage}" SKIP_RETURN_CODE 77)
+endfunction()
+
+foreach(stage core shapes surface curvature spatial io)
+  octometric_stage_tests(${stage})
+endforeach()
+
+add_subdirectory(apps)
+add_subdirectory(models)
+add_subdirectory(install)
