@@ -9,7 +9,8 @@ function(octometric_module name)
                                                       OUTPUT_NAME octometric_${name})
   target_include_directories(octometric_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/octometric>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/octometric>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(octometric_${name} PUBLIC ${M_DEPENDS}
                         PRIVATE octometric_warnings ${M_PRIVATE_DEPENDS})
   install(TARGETS octometric_${name} EXPORT octometricTargets

@@ -4,10 +4,11 @@ add_subdirectory(surface)
 add_subdirectory(curvature)
 add_subdirectory(spatial)
 add_subdirectory(io)
+add_subdirectory(pipeline)
 
 add_library(octometric_octometric INTERFACE)
 add_library(octometric::octometric ALIAS octometric_octometric)
 set_target_properties(octometric_octometric PROPERTIES EXPORT_NAME octometric)
 target_link_libraries(octometric_octometric INTERFACE octometric::core octometric::shapes
-  octometric::surface octometric::curvature octometric::spatial octometric::io)
+  octometric::surface octometric::curvature octometric::spatial octometric::io octometric::pipeline)
 install(TARGETS octometric_octometric EXPORT octometricTargets)

@@ -1,7 +1,7 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-add_library(octometric_test_main STATIC test_main.cpp)
+add_library(octometric_test_main STATIC test_main.cpp temp_dir.cpp)
 target_link_libraries(octometric_test_main PUBLIC Catch2::Catch2 octometric::octometric)
 target_include_directories(octometric_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(octometric_test_main PUBLIC
@@ -20,10 +20,15 @@ function(octometric_stage_tests stage)
                        PROPERTIES LABELS "${stage}" SKIP_RETURN_CODE 77)
 endfunction()
 
-foreach(stage core shapes surface curvature spatial io)
+foreach(stage core shapes surface curvature spatial io pipeline)
   octometric_stage_tests(${stage})
 endforeach()
 
 add_subdirectory(apps)
 add_subdirectory(models)
 add_subdirectory(install)
+
+# The io tests read the written VTK files back with VTK's own readers.
+if(TARGET test_io)
+  target_link_libraries(test_io PRIVATE ${VTK_LIBRARIES})
+endif()

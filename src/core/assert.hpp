@@ -10,8 +10,7 @@ namespace octometric::detail {
                                    const std::string& message);
 }
 
-#define OM_ASSERT(cond, message)                                                   \
-  do {                                                                             \
-    if (!(cond)) ::octometric::detail::assertion_failed(#cond, __FILE__, __LINE__, \
-                                                        (message));                \
+#define OM_ASSERT(cond, message)                                                               \
+  do {                                                                                         \
+    if (!(cond)) ::octometric::detail::assertion_failed(#cond, __FILE__, __LINE__, (message)); \
   } while (false)

@@ -9,8 +9,12 @@ namespace {
 std::atomic<bool> g_quiet{false};
 }
 
-void set_log_quiet(bool quiet) { g_quiet = quiet; }
-bool log_quiet() { return g_quiet; }
+void set_log_quiet(bool quiet) {
+  g_quiet = quiet;
+}
+bool log_quiet() {
+  return g_quiet;
+}
 
 void log_line(std::string_view stage, std::string_view message) {
   if (g_quiet) return;

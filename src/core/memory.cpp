@@ -21,8 +21,12 @@ double status_field_mb(const std::string& key) {
 }
 }  // namespace
 
-double peak_rss_mb() { return status_field_mb("VmHWM:"); }
-double current_rss_mb() { return status_field_mb("VmRSS:"); }
+double peak_rss_mb() {
+  return status_field_mb("VmHWM:");
+}
+double current_rss_mb() {
+  return status_field_mb("VmRSS:");
+}
 
 double physical_memory_mb() {
   const long pages = sysconf(_SC_PHYS_PAGES);

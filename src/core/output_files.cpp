@@ -45,3 +45,35 @@ void write_file_atomically(const std::filesystem::path& path,
 }
 
 }  // namespace octometric
+
+namespace octometric {
+
+OutputDirectory::~OutputDirectory() {
+  if (committed_) return;
+  std::error_code ec;
+  for (const auto& f : files_) std::filesystem::remove(f, ec);
+  // Innermost first; remove() leaves a folder that still holds someone else's files.
+  for (auto it = created_dirs_.rbegin(); it != created_dirs_.rend(); ++it)
+    std::filesystem::remove(*it, ec);
+}
+
+void OutputDirectory::create() {
+  std::vector<std::filesystem::path> missing;
+  for (auto p = dir_; !p.empty() && !std::filesystem::exists(p); p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_))
+    throw Error(dir_.string() + ": cannot create output folder" +
+                (ec ? " (" + ec.message() + ")" : std::string(" (a file has that name)")));
+  created_dirs_.assign(missing.rbegin(), missing.rend());
+}
+
+std::filesystem::path OutputDirectory::file(const std::string& name) {
+  files_.push_back(dir_ / name);
+  return files_.back();
+}
+
+}  // namespace octometric

@@ -11,7 +11,7 @@ using Index = std::int32_t;  ///< vertex / triangle index; meshes up to 2^31-1 e
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
-using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;     ///< #V by 3
+using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;    ///< #V by 3
 using Triangles = Eigen::Matrix<Index, Eigen::Dynamic, 3, Eigen::RowMajor>;  ///< #F by 3
 using Edges = Eigen::Matrix<Index, Eigen::Dynamic, 2, Eigen::RowMajor>;      ///< #E by 2
 

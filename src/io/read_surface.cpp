@@ -24,8 +24,7 @@ namespace octometric::io {
 void check_input_file(const std::filesystem::path& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw BadInput(path.string() + ": no such file");
+  if (ec || !std::filesystem::exists(status)) throw BadInput(path.string() + ": no such file");
   if (std::filesystem::is_directory(status))
     throw BadInput(path.string() + ": is a directory, not a surface file");
   if (!std::filesystem::is_regular_file(status))
@@ -47,8 +46,7 @@ surface::TriangleMesh read_vtp(const std::filesystem::path& path) {
   if (reader->GetErrorCode() != 0)
     throw BadInput(path.string() + ": VTK XML reader failed (corrupt or truncated file)");
   vtkPolyData* poly = reader->GetOutput();
-  if (!poly || !poly->GetPoints())
-    throw BadInput(path.string() + ": no points in the file");
+  if (!poly || !poly->GetPoints()) throw BadInput(path.string() + ": no points in the file");
 
   surface::TriangleMesh mesh;
   const vtkIdType n_points = poly->GetNumberOfPoints();
@@ -69,8 +67,8 @@ surface::TriangleMesh read_vtp(const std::filesystem::path& path) {
   };
   auto check_id = [&](vtkIdType id) {
     if (id < 0 || id >= n_points)
-      throw BadInput(path.string() + ": cell refers to point " + std::to_string(id) +
-                     " of " + std::to_string(n_points));
+      throw BadInput(path.string() + ": cell refers to point " + std::to_string(id) + " of " +
+                     std::to_string(n_points));
     return static_cast<Index>(id);
   };
   vtkNew<vtkIdList> ids;

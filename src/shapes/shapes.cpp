@@ -88,9 +88,9 @@ surface::TriangleMesh icosphere(double radius, int subdivisions, const Vec3& cen
                            {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : pts) p.normalize();
   std::vector<std::array<Index, 3>> tris = {
-      {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<Index, Index>, Index> mid;
     auto midpoint = [&](Index a, Index b) {
@@ -202,8 +202,7 @@ surface::TriangleMesh box(const Vec3& lo, const Vec3& hi, int n) {
 }
 
 surface::TriangleMesh wedge(double angle_deg, double leg, double depth, int n) {
-  require(angle_deg > 0 && angle_deg < 180 && leg > 0 && depth > 0 && n >= 1,
-          "wedge parameters");
+  require(angle_deg > 0 && angle_deg < 180 && leg > 0 && depth > 0 && n >= 1, "wedge parameters");
   SoupBuilder b(std::max(leg, depth));
   const double h = angle_deg * std::numbers::pi / 360.0;
   const Vec3 apex(0, 0, 0), p1(leg * std::cos(h), -leg * std::sin(h), 0),

@@ -1,9 +1,11 @@
 #pragma once
 // Removal of triangles that carry no surface: degenerate ones (two equal vertex indices,
-// or zero area: collinear corners, area below area_tolerance) and duplicates (same
-// vertex set as an earlier triangle, whatever the orientation). Unreferenced vertices
-// are dropped too. The first of a set of duplicates is kept, so results do not depend
-// on anything but the input order of triangles, and the kept set not even on that.
+// or zero area: area below area_tolerance, or below the rounding level 8 eps × longest
+// edge² where collinear corners land) and duplicates (same vertex set as an earlier
+// triangle, whatever the orientation). Unreferenced vertices are dropped too. The first
+// of a set of duplicates is kept, so results do not depend on anything but the input
+// order of triangles, and the kept set not even on that.
+// O(#V + #F): triangles are bucketed by their lowest vertex, no hashing, no tree.
 #include <vector>
 
 #include "surface/triangle_mesh.hpp"

@@ -1,1 +1,4 @@
-# benchmark drivers
+# Benchmark drivers: each writes a JSON report (see doc/benchmarks.md).
+add_executable(bench_surface bench_surface.cpp)
+target_link_libraries(bench_surface PRIVATE octometric::octometric ${VTK_LIBRARIES}
+                                            octometric_warnings)

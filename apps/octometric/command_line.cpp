@@ -1,0 +1,132 @@
+#include "command_line.hpp"
+
+#include <boost/program_options.hpp>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace po = boost::program_options;
+
+namespace octometric::app {
+namespace {
+
+const char* const kUsage =
+    "usage: octometric <command> INPUT --out DIR [options]\n"
+    "\n"
+    "Turns a triangulated solid (STL, OBJ, OFF, PLY, VTP) into an anisotropic metric\n"
+    "field for meshing.\n"
+    "\n"
+    "commands:\n"
+    "  surface    read, weld, clean, orient and check the surface; find sharp features\n"
+    "             and patches; estimate curvature per patch. Writes DIR/surface.vtp and\n"
+    "             DIR/summary.json.\n"
+    "\n"
+    "Run `octometric <command> --help` for the options of a command.\n"
+    "\n"
+    "exit codes: 0 success, 2 bad option, 3 bad input, 4 resource limit, 1 other error\n";
+
+po::options_description stage_options(pipeline::PipelineOptions& o) {
+  po::options_description surface("surface stage");
+  surface.add_options()(
+      "surface.weld-tolerance",
+      po::value(&o.surface.weld_tolerance)->default_value(o.surface.weld_tolerance),
+      "weld distance, relative to the bounding-box diagonal")(
+      "surface.area-tolerance",
+      po::value(&o.surface.area_tolerance)->default_value(o.surface.area_tolerance),
+      "triangles with area below (tol * diagonal)^2 are degenerate")(
+      "surface.feature-angle",
+      po::value(&o.surface.feature_angle_deg)->default_value(o.surface.feature_angle_deg),
+      "dihedral angle (degrees) above which an edge is a sharp feature")(
+      "surface.orient", po::value(&o.surface.orient)->default_value(o.surface.orient),
+      "orient components consistently and outward (true/false)");
+  po::options_description curvature("curvature stage");
+  curvature.add_options()(
+      "curvature.smoothing-rings",
+      po::value(&o.curvature.smoothing_rings)->default_value(o.curvature.smoothing_rings),
+      "rings of neighbours over which curvature tensors are averaged (0-8)");
+  po::options_description all;
+  all.add(surface).add(curvature);
+  return all;
+}
+
+std::string describe(const po::options_description& d) {
+  std::ostringstream s;
+  s << d;
+  return s.str();
+}
+
+}  // namespace
+
+Invocation parse_command_line(int argc, const char* const argv[]) {
+  Invocation inv;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) throw BadOption(std::string("no command given\n") + kUsage);
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    inv.help_text = kUsage;
+    return inv;
+  }
+  if (args[0] == "--version") {
+    inv.help_text = "octometric 0.1.0\n";
+    return inv;
+  }
+  inv.command = args[0];
+  if (inv.command != "surface")
+    throw BadOption("unknown command '" + inv.command + "' (run `octometric --help`)");
+  args.erase(args.begin());
+
+  std::string config;
+  po::options_description general("general");
+  general.add_options()("help,h", "show this help")("out,o", po::value<std::string>(),
+                                                    "output folder (created if missing)")(
+      "config,c", po::value(&config), "INI file with the same keys ([surface] feature-angle = 30)")(
+      "threads", po::value(&inv.options.threads)->default_value(0),
+      "worker threads (0: all cores)")("quiet,q", po::bool_switch(&inv.quiet),
+                                       "no progress lines on stderr");
+  po::options_description hidden;
+  hidden.add_options()("input", po::value<std::string>());
+  po::positional_options_description positional;
+  positional.add("input", 1);
+
+  po::options_description stages = stage_options(inv.options);
+  po::options_description visible;
+  visible.add(general).add(stages);
+  po::options_description cmdline;
+  cmdline.add(visible).add(hidden);
+
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(cmdline).positional(positional).run(), vm);
+    if (vm.count("help")) {
+      inv.help_text = "usage: octometric " + inv.command + " INPUT --out DIR [options]\n\n" +
+                      describe(visible) +
+                      "\nexit codes: 0 success, 2 bad option, 3 bad input, 4 resource limit, "
+                      "1 other error\n";
+      return inv;
+    }
+    if (vm.count("config")) {
+      const auto path = vm["config"].as<std::string>();
+      std::ifstream file(path);
+      if (!file) throw BadOption(path + ": cannot open config file");
+      try {
+        po::store(po::parse_config_file(file, stages), vm);
+      } catch (const po::error& e) {
+        throw BadOption(path + ": " + e.what());
+      }
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw BadOption(e.what());
+  }
+  if (!vm.count("input"))
+    throw BadOption("missing INPUT file (octometric " + inv.command + " INPUT --out DIR)");
+  if (!vm.count("out")) throw BadOption("missing --out DIR");
+  inv.input = vm["input"].as<std::string>();
+  inv.out_dir = vm["out"].as<std::string>();
+  if (inv.options.threads < 0) throw BadOption("--threads must be >= 0");
+  inv.options.validate();
+  return inv;
+}
+
+}  // namespace octometric::app

@@ -1,0 +1,20 @@
+#pragma once
+// Options of a whole run: one struct per stage, composed. Command-line and INI keys are
+// `<stage>.<field-with-dashes>` (see apps/octometric/options.cpp).
+#include "curvature/estimate_curvatures.hpp"
+#include "surface/options.hpp"
+
+namespace octometric::pipeline {
+
+struct PipelineOptions {
+  surface::Options surface;
+  curvature::Options curvature;
+  int threads = 0;  ///< 0: OpenMP default
+
+  void validate() const {
+    surface.validate();
+    curvature.validate();
+  }
+};
+
+}  // namespace octometric::pipeline

@@ -1,0 +1,29 @@
+#pragma once
+// The surface stage of a run (DESIGN.md stages 1–2): prepare the mesh (weld, clean,
+// orient, topology, features, patches), split it along patches and estimate curvature
+// per patch. Records every figure in the summary under "surface.*" and "timing.*".
+#include <filesystem>
+#include <string>
+
+#include "core/summary.hpp"
+#include "curvature/vertex_curvature.hpp"
+#include "pipeline/pipeline_options.hpp"
+#include "surface/prepare_surface.hpp"
+
+namespace octometric::pipeline {
+
+struct SurfaceStage {
+  surface::PreparedSurface surface;
+  surface::PatchSplit split;             ///< surface.mesh cut along patch boundaries
+  curvature::VertexCurvature curvature;  ///< per split vertex
+};
+
+SurfaceStage run_surface_stage(const surface::TriangleMesh& input, const PipelineOptions& options,
+                               const std::string& source, Summary& summary);
+
+/// `octometric surface INPUT --out DIR`: reads INPUT, runs the stage, writes
+/// DIR/surface.vtp and DIR/summary.json. Nothing is left in DIR if it fails.
+void run_surface_command(const std::filesystem::path& input, const std::filesystem::path& out_dir,
+                         const PipelineOptions& options);
+
+}  // namespace octometric::pipeline

@@ -1,0 +1,280 @@
+#include "surface/weld.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "core/assert.hpp"
+
+namespace octometric::surface {
+namespace {
+
+std::uint64_t mix(std::uint64_t h) {  // splitmix64 finaliser
+  h ^= h >> 30;
+  h *= 0xbf58476d1ce4e5b9ULL;
+  h ^= h >> 27;
+  h *= 0x94d049bb133111ebULL;
+  h ^= h >> 31;
+  return h;
+}
+
+std::uint64_t hash3(std::uint64_t x, std::uint64_t y, std::uint64_t z) {
+  return mix(x * 0x9e3779b97f4a7c15ULL ^ y * 0xc2b2ae3d27d4eb4fULL ^ z * 0x165667b19e3779f9ULL);
+}
+
+// Open-addressing table (linear probing) of ids whose keys live elsewhere: the caller
+// says how to compare. A slot keeps the low 32 hash bits, enough to skip most foreign
+// keys and to rehash without the keys. Grows with its content, so a soup of 3M
+// vertices with 0.5M positions gets a table of 0.5M-position size.
+class IdTable {
+ public:
+  explicit IdTable(size_t expected) { reset(std::bit_ceil(std::max<size_t>(64, 2 * expected))); }
+
+  // Id stored under an equal key, or `id` after inserting it.
+  template <class Equal>
+  Index find_or_insert(std::uint64_t h, Index id, Equal&& equal) {
+    const auto tag = static_cast<std::uint32_t>(h);
+    for (size_t i = tag & mask_;; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (s.id < 0) {
+        s = Slot{tag, id};
+        if (2 * ++size_ > slots_.size()) grow();
+        return id;
+      }
+      if (s.tag == tag && equal(s.id)) return s.id;
+    }
+  }
+  void prefetch(std::uint64_t h) const {
+    __builtin_prefetch(&slots_[static_cast<std::uint32_t>(h) & mask_]);
+  }
+  template <class Equal>
+  Index find(std::uint64_t h, Equal&& equal) const {
+    const auto tag = static_cast<std::uint32_t>(h);
+    for (size_t i = tag & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.id < 0) return -1;
+      if (s.tag == tag && equal(s.id)) return s.id;
+    }
+  }
+
+ private:
+  struct Slot {
+    std::uint32_t tag;
+    Index id;
+  };
+  void reset(size_t cap) {
+    slots_.assign(cap, Slot{0, -1});
+    mask_ = cap - 1;
+  }
+  void grow() {
+    OM_ASSERT(slots_.size() < (size_t(1) << 31), "weld hash table too large");
+    std::vector<Slot> old;
+    old.swap(slots_);
+    reset(2 * old.size());
+    for (const Slot& s : old)
+      if (s.id >= 0) {
+        size_t i = s.tag & mask_;
+        while (slots_[i].id >= 0) i = (i + 1) & mask_;
+        slots_[i] = s;
+      }
+  }
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+  size_t size_ = 0;
+};
+
+// Union-find whose root is the lowest index of its class.
+Index find_root(std::vector<Index>& parent, Index x) {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+
+void unite(std::vector<Index>& parent, Index a, Index b) {
+  a = find_root(parent, a);
+  b = find_root(parent, b);
+  if (a == b) return;
+  if (a < b) std::swap(a, b);
+  parent[a] = b;
+}
+
+std::uint64_t bits(double x) {
+  x += 0.0;  // -0.0 and +0.0 weld
+  return std::bit_cast<std::uint64_t>(x);
+}
+
+using Cell = std::array<std::int64_t, 3>;
+
+constexpr size_t kPrefetch = 16;  // table look-ups issued ahead of use
+
+Cell cell_of(const double* p, double inv_cell) {
+  constexpr double limit = 4.0e18;  // keeps neighbour offsets inside int64
+  Cell c;
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<std::int64_t>(std::clamp(std::floor(p[k] * inv_cell), -limit, limit));
+  return c;
+}
+
+std::uint64_t hash_cell(const Cell& c) {
+  return hash3(static_cast<std::uint64_t>(c[0]), static_cast<std::uint64_t>(c[1]),
+               static_cast<std::uint64_t>(c[2]));
+}
+
+}  // namespace
+
+WeldResult weld_vertices(const TriangleMesh& mesh, double tolerance) {
+  const Index nV = mesh.num_vertices();
+  const Index nF = mesh.num_triangles();
+  std::vector<std::uint8_t> used(static_cast<size_t>(nV), 0);
+  for (Index f = 0; f < nF; ++f)
+    for (int c = 0; c < 3; ++c) {
+      const Index v = mesh.F(f, c);
+      OM_ASSERT(v >= 0 && v < nV, "triangle index out of range");
+      used[v] = 1;
+    }
+  auto finite = [&](Index v) {
+    return std::isfinite(mesh.V(v, 0)) && std::isfinite(mesh.V(v, 1)) &&
+           std::isfinite(mesh.V(v, 2));
+  };
+
+  // Pass 1: exact duplicates (most of an STL soup) collapse onto their first copy, so
+  // the tolerance pass below sees each position once.
+  std::vector<Index> parent(static_cast<size_t>(nV));
+  std::vector<Index> unique;
+  unique.reserve(static_cast<size_t>(nV));
+  {
+    // Hashes first, so the table slot of a vertex a few steps ahead can be prefetched:
+    // the inserts are bound by memory latency, not by arithmetic.
+    std::vector<std::uint64_t> hash(static_cast<size_t>(nV), 0);
+    std::vector<Index> todo;
+    todo.reserve(static_cast<size_t>(nV));
+    for (Index v = 0; v < nV; ++v) {
+      parent[v] = v;
+      if (!used[v] || !finite(v)) continue;
+      const double* p = &mesh.V(v, 0);
+      hash[v] = hash3(bits(p[0]), bits(p[1]), bits(p[2]));
+      todo.push_back(v);
+    }
+    IdTable table(todo.size() / 8);
+    for (size_t i = 0; i < todo.size(); ++i) {
+      if (i + kPrefetch < todo.size()) table.prefetch(hash[todo[i + kPrefetch]]);
+      const Index v = todo[i];
+      const double* p = &mesh.V(v, 0);
+      const Index rep = table.find_or_insert(hash[v], v, [&](Index w) {
+        const double* q = &mesh.V(w, 0);
+        return p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
+      });
+      parent[v] = rep;
+      if (rep == v) unique.push_back(v);
+    }
+  }
+
+  // Pass 2: hash grid of cell = kCell × tolerance. Pairs inside a cell are all tested;
+  // a point looks into a neighbouring cell only when it lies within the tolerance of
+  // the face, edge or corner they share (rarely, cells being large), which keeps the
+  // number of table look-ups near one per position.
+  if (tolerance > 0 && std::isfinite(tolerance) && unique.size() > 1) {
+    constexpr double kCell = 8;
+    const double inv_cell = 1.0 / (kCell * tolerance);
+    const double tol2 = tolerance * tolerance;
+    // Margins in cell units, widened a little against rounding; extra look-ups are safe.
+    const double near_lo = 1.0 / kCell + 1e-6, near_hi = 1.0 - near_lo;
+    struct CellEntry {
+      Cell key;
+      Index head;  // first vertex of the cell's list in `next`
+    };
+    std::vector<CellEntry> cells;
+    std::vector<Index> next(static_cast<size_t>(nV), -1);
+    const size_t nU = unique.size();
+    std::vector<Cell> key(nU);
+    std::vector<std::uint64_t> hash(nU);
+    for (size_t i = 0; i < nU; ++i) {
+      key[i] = cell_of(&mesh.V(unique[i], 0), inv_cell);
+      hash[i] = hash_cell(key[i]);
+    }
+    IdTable table(nU);
+    for (size_t i = 0; i < nU; ++i) {
+      if (i + kPrefetch < nU) table.prefetch(hash[i + kPrefetch]);
+      const Index v = unique[i];
+      const Index id = table.find_or_insert(hash[i], static_cast<Index>(cells.size()),
+                                            [&](Index c) { return cells[c].key == key[i]; });
+      if (id == static_cast<Index>(cells.size())) {
+        cells.push_back({key[i], v});
+      } else {
+        next[v] = cells[id].head;
+        cells[id].head = v;
+      }
+    }
+    auto close = [&](Index a, Index b) {
+      return (mesh.V.row(a) - mesh.V.row(b)).squaredNorm() <= tol2;
+    };
+    for (const CellEntry& cell : cells)
+      for (Index a = cell.head; a >= 0; a = next[a])
+        for (Index b = next[a]; b >= 0; b = next[b])
+          if (close(a, b)) unite(parent, a, b);
+    // Neighbour cells each point must look into, then the look-ups (prefetched).
+    struct Query {
+      Cell key;
+      std::uint64_t hash;
+      Index v;
+    };
+    std::vector<Query> queries;
+    for (size_t i = 0; i < nU; ++i) {
+      const double* p = &mesh.V(unique[i], 0);
+      int lo[3], hi[3];
+      bool any = false;
+      for (int k = 0; k < 3; ++k) {
+        const double frac = p[k] * inv_cell - static_cast<double>(key[i][k]);
+        lo[k] = frac < near_lo ? -1 : 0;
+        hi[k] = frac > near_hi ? 1 : 0;
+        any = any || lo[k] != 0 || hi[k] != 0;
+      }
+      if (!any) continue;
+      for (int dx = lo[0]; dx <= hi[0]; ++dx)
+        for (int dy = lo[1]; dy <= hi[1]; ++dy)
+          for (int dz = lo[2]; dz <= hi[2]; ++dz) {
+            if (dx == 0 && dy == 0 && dz == 0) continue;
+            const Cell other = {key[i][0] + dx, key[i][1] + dy, key[i][2] + dz};
+            queries.push_back({other, hash_cell(other), unique[i]});
+          }
+    }
+    for (size_t i = 0; i < queries.size(); ++i) {
+      if (i + kPrefetch < queries.size()) table.prefetch(queries[i + kPrefetch].hash);
+      const Query& q = queries[i];
+      const Index c = table.find(q.hash, [&](Index j) { return cells[j].key == q.key; });
+      if (c < 0) continue;
+      for (Index b = cells[c].head; b >= 0; b = next[b])
+        if (close(q.v, b)) unite(parent, q.v, b);
+    }
+  }
+
+  // Representatives (lowest index of each class) keep their input order.
+  WeldResult r;
+  r.old2new.assign(static_cast<size_t>(nV), -1);
+  Index n_new = 0;
+  for (Index v = 0; v < nV; ++v) {
+    if (!used[v]) continue;
+    const Index root = find_root(parent, v);
+    if (root == v) {
+      r.old2new[v] = n_new++;
+    } else {
+      r.old2new[v] = r.old2new[root];  // root < v: already numbered
+      ++r.merged;
+    }
+  }
+  r.mesh.V.resize(n_new, 3);
+  for (Index v = 0; v < nV; ++v)
+    if (used[v] && parent[v] == v) r.mesh.V.row(r.old2new[v]) = mesh.V.row(v);
+  r.mesh.F.resize(nF, 3);
+  for (Index f = 0; f < nF; ++f)
+    for (int c = 0; c < 3; ++c) r.mesh.F(f, c) = r.old2new[mesh.F(f, c)];
+  return r;
+}
+
+}  // namespace octometric::surface

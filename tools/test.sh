@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the whole default test suite (everything
+# but the `nightly` label), then the readers' tests again under AddressSanitizer+UBSan.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+jobs="$(nproc)"
+"$root/tools/build.sh"
+ctest --test-dir "$root/build" -LE nightly --output-on-failure -j "$jobs"
+
+# Sanitizer pass over the file readers and the command line's bad-input handling.
+asan="$root/build-asan"
+cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DOCTOMETRIC_SANITIZE=ON -DOCTOMETRIC_BUILD_BENCH=OFF >/dev/null
+cmake --build "$asan" -j "$jobs" --target test_surface test_io octometric
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir "$asan" -L "surface|io" --output-on-failure -j "$jobs"
