@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <cstdio>
-#include <string>
 
 namespace octometric {
 namespace {
@@ -18,8 +17,9 @@ bool log_quiet() {
 
 void log_line(std::string_view stage, std::string_view message) {
   if (g_quiet) return;
-  std::string line = "[" + std::string(stage) + "] " + std::string(message) + "\n";
-  std::fputs(line.c_str(), stderr);
+  // One fprintf per line so lines from different threads do not interleave.
+  std::fprintf(stderr, "[%.*s] %.*s\n", int(stage.size()), stage.data(), int(message.size()),
+               message.data());
 }
 
 }  // namespace octometric

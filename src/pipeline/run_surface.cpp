@@ -59,6 +59,11 @@ SurfaceStage run_surface_stage(const surface::TriangleMesh& input, const Pipelin
   summary.set("surface.nonmanifold_edges", topo.nonmanifold_edges);
   summary.set("surface.nonmanifold_vertices", topo.nonmanifold_vertices);
   summary.set("surface.inconsistent_edges", topo.inconsistent_edges);
+  summary.set("surface.unreferenced_vertices", s.unreferenced_vertices);
+  summary.set("surface.as_read.components", s.as_read.components);
+  summary.set("surface.as_read.open_edges", s.as_read.open_edges);
+  summary.set("surface.as_read.nonmanifold_edges", s.as_read.nonmanifold_edges);
+  summary.set("surface.as_read.inconsistent_edges", s.as_read.inconsistent_edges);
   Index closed = 0;
   std::vector<int> genus;
   for (const auto& c : topo.component) {

@@ -1,5 +1,6 @@
 #include "surface/prepare_surface.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -44,6 +45,17 @@ Box3 used_bounding_box(const TriangleMesh& mesh) {
   return box;
 }
 
+// Triangles with a repeated vertex index carry no edges worth counting.
+TriangleMesh drop_collapsed(TriangleMesh mesh) {
+  Index kept = 0;
+  for (Index f = 0; f < mesh.num_triangles(); ++f) {
+    const auto t = mesh.F.row(f);
+    if (t(0) != t(1) && t(1) != t(2) && t(0) != t(2)) mesh.F.row(kept++) = t;
+  }
+  mesh.F.conservativeResize(kept, 3);
+  return mesh;
+}
+
 }  // namespace
 
 PreparedSurface prepare_surface(const TriangleMesh& input, const Options& options,
@@ -56,6 +68,14 @@ PreparedSurface prepare_surface(const TriangleMesh& input, const Options& option
   out.input_vertices = input.num_vertices();
   out.input_triangles = input.num_triangles();
   const double diagonal = used_bounding_box(input).diagonal();
+
+  {
+    std::vector<char> used(size_t(input.num_vertices()), 0);
+    for (Index f = 0; f < input.num_triangles(); ++f)
+      for (int c = 0; c < 3; ++c) used[size_t(input.F(f, c))] = 1;
+    out.unreferenced_vertices = Index(std::count(used.begin(), used.end(), 0));
+    out.as_read = analyze_topology(drop_collapsed(weld_vertices(input, 0.0).mesh));
+  }
 
   WeldResult welded = weld_vertices(input, options.weld_tolerance * diagonal);
   out.merged_vertices = welded.merged;

@@ -9,8 +9,13 @@
 namespace octometric::surface {
 
 struct PreparedSurface {
-  TriangleMesh mesh;  ///< welded, cleaned, oriented
-  TopologyReport topology;
+  TriangleMesh mesh;        ///< welded, cleaned, oriented
+  TopologyReport topology;  ///< of `mesh`
+  /// The file's own defects: topology after an exact-position weld with only collapsed
+  /// triangles dropped, before cleaning and orientation (what an independent checker
+  /// of the file counts).
+  TopologyReport as_read;
+  Index unreferenced_vertices = 0;  ///< input vertices no triangle uses
   FeatureEdges features;
   Patches patches;
   Index input_vertices = 0;
