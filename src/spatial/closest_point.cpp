@@ -3,10 +3,16 @@
 #include <algorithm>
 
 namespace octometric::spatial {
+namespace {
+
+// |ab × ac|^2 below this fraction of (longest edge)^4 (sine of the largest angle below
+// ~1e-4) marks a sliver whose face-region barycentrics are not trusted.
+constexpr double kSliverRatio = 1e-8;
+
+}  // namespace
 
 // Voronoi-region walk of Ericson §5.1.5; every branch returns exact barycentrics.
-ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b,
-                                       const Vec3& c) {
+ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   ClosestPoint r;
   auto finish = [&](double u, double v, double w) {
     r.barycentric = Vec3(u, v, w);
@@ -38,12 +44,17 @@ ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3&
     const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
     return finish(0, 1 - w, w);
   }
+  // va + vb + vc = |ab × ac|^2. For a well-shaped triangle the face region is exact. For
+  // a sliver (near-collinear vertices) va, vb, vc are dominated by rounding: the region
+  // tests may fall through to here and vb / sum, vc / sum then name an arbitrary point of
+  // the triangle (seen: 0.39 away where the nearest edge is 5.5e-4). So slivers compare
+  // the face candidate, if it is a convex combination at all, with their three edges.
   const double sum = va + vb + vc;
-  if (sum > 0) {
+  const double longest2 = std::max({ab.squaredNorm(), ac.squaredNorm(), (c - b).squaredNorm()});
+  if (sum > kSliverRatio * longest2 * longest2) {
     const double v = vb / sum, w = vc / sum;
     return finish(1 - v - w, v, w);
   }
-  // Degenerate (collinear) triangle that fell through: best of its three edges.
   auto on_segment = [&](const Vec3& s0, const Vec3& s1, double& t) {
     const Vec3 d = s1 - s0;
     const double len2 = d.squaredNorm();
@@ -51,10 +62,22 @@ ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3&
     return (p - (s0 + t * d)).squaredNorm();
   };
   double tab, tbc, tca;
-  const double dab = on_segment(a, b, tab), dbc = on_segment(b, c, tbc), dca = on_segment(c, a, tca);
-  if (dab <= dbc && dab <= dca) return finish(1 - tab, tab, 0);
-  if (dbc <= dca) return finish(0, 1 - tbc, tbc);
-  return finish(tca, 0, 1 - tca);
+  const double dab = on_segment(a, b, tab), dbc = on_segment(b, c, tbc),
+               dca = on_segment(c, a, tca);
+  ClosestPoint best;
+  if (dab <= dbc && dab <= dca) {
+    best = finish(1 - tab, tab, 0);
+  } else if (dbc <= dca) {
+    best = finish(0, 1 - tbc, tbc);
+  } else {
+    best = finish(tca, 0, 1 - tca);
+  }
+  if (sum > 0 && va >= 0 && vb >= 0 && vc >= 0) {
+    const double v = vb / sum, w = vc / sum;
+    const ClosestPoint face = finish(std::max(0.0, 1 - v - w), v, w);
+    if (face.squared_distance < best.squared_distance) return face;
+  }
+  return best;
 }
 
 }  // namespace octometric::spatial
