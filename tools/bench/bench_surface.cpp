@@ -74,6 +74,7 @@ json run_octometric(const std::filesystem::path& stl) {
   auto welded = surface::weld_vertices(mesh, 1e-7 * diag);
   surface::remove_degenerate_triangles(welded.mesh, 1e-20 * diag * diag);
   r["weld_s"] = w.seconds();
+  r["peak_rss_read_weld_mb"] = peak_rss_mb();
   w.restart();
   const auto k = curvature::estimate_curvatures(welded.mesh);
   r["curvature_s"] = w.seconds();
@@ -100,6 +101,7 @@ json run_vtk(const std::filesystem::path& stl) {
   clean->Update();
   r["weld_s"] = w.seconds();
   r["total_s"] = total.seconds();
+  r["peak_rss_read_weld_mb"] = peak_rss_mb();
   r["vertices"] = clean->GetOutput()->GetNumberOfPoints();
   r["triangles"] = clean->GetOutput()->GetNumberOfPolys();
   return r;
@@ -153,12 +155,18 @@ int main(int argc, char** argv) {
                           {"read_weld_s", median_of(ours, "read_s") + median_of(ours, "weld_s")},
                           {"triangles_per_s", double(tris) / median_of(ours, "total_s")},
                           {"peak_rss_mb", median_of(ours, "peak_rss_mb")},
+                          {"peak_rss_read_weld_mb", median_of(ours, "peak_rss_read_weld_mb")},
                           {"vertices", ours[0]["vertices"]},
                           {"runs", ours}};
-  report["vtk"] = {
-      {"read_s", median_of(vtk, "read_s")},       {"weld_s", median_of(vtk, "weld_s")},
-      {"read_weld_s", median_of(vtk, "total_s")}, {"peak_rss_mb", median_of(vtk, "peak_rss_mb")},
-      {"vertices", vtk[0]["vertices"]},           {"runs", vtk}};
+  report["vtk"] = {{"read_s", median_of(vtk, "read_s")},
+                   {"weld_s", median_of(vtk, "weld_s")},
+                   {"read_weld_s", median_of(vtk, "total_s")},
+                   {"peak_rss_mb", median_of(vtk, "peak_rss_mb")},
+                   {"peak_rss_read_weld_mb", median_of(vtk, "peak_rss_read_weld_mb")},
+                   {"vertices", vtk[0]["vertices"]},
+                   {"runs", vtk}};
+  report["ratio_peak_rss_read_weld_octometric_over_vtk"] =
+      median_of(ours, "peak_rss_read_weld_mb") / median_of(vtk, "peak_rss_read_weld_mb");
   report["ratio_vtk_over_octometric_read_weld"] =
       median_of(vtk, "total_s") / (median_of(ours, "read_s") + median_of(ours, "weld_s"));
   std::ofstream(out_path) << report.dump(2) << "\n";
