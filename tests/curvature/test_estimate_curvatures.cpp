@@ -122,26 +122,64 @@ void check_invariants(const surface::TriangleMesh& m, const VertexCurvature& c) 
   CHECK(unused_nonzero == 0);
 }
 
-// n x n grid of quads on origin + [0,1] u + [0,1] v, own vertices, normal along u x v.
-surface::TriangleMesh grid(const Vec3& origin, const Vec3& u, const Vec3& v, int n) {
-  surface::TriangleMesh m;
-  m.V.resize((n + 1) * (n + 1), 3);
-  m.F.resize(2 * n * n, 3);
+// Curvatures of m with `rings` smoothing rings, after checking their invariants.
+VertexCurvature checked_curvatures(const surface::TriangleMesh& m, int rings) {
+  curvature::Options options;
+  options.smoothing_rings = rings;
+  auto c = estimate_curvatures(m, options);
+  check_invariants(m, c);
+  return c;
+}
+
+// Vertex v of a torus about the z axis with tube centre radius R: its angle phi around the
+// tube, the unit tangent to the tube's circle there, and k1/k2 assigned by direction
+// (whichever of t1, t2 follows the tube's circle is across, with its direction t_across).
+struct TubeSample {
+  double phi;
+  Vec3 around_tube;
+  double across, along;
+  Vec3 t_across;
+};
+TubeSample on_tube(const surface::TriangleMesh& m, const VertexCurvature& c, Index v, double R) {
+  const Vec3 p = m.vertex(v);
+  const double rho = std::hypot(p.x(), p.y());
+  const double theta = std::atan2(p.y(), p.x()), phi = std::atan2(p.z(), rho - R);
+  const Vec3 around_tube(-std::sin(phi) * std::cos(theta), -std::sin(phi) * std::sin(theta),
+                         std::cos(phi));
+  const bool t1_across =
+      std::abs(row(c.t1, v).dot(around_tube)) >= std::abs(row(c.t2, v).dot(around_tube));
+  return {phi, around_tube, t1_across ? c.k1[v] : c.k2[v], t1_across ? c.k2[v] : c.k1[v],
+          t1_across ? row(c.t1, v) : row(c.t2, v)};
+}
+
+// The triangles of an n x n grid of quads on the (n + 1)² vertices numbered i (n + 1) + j,
+// each quad split along alternating diagonals.
+Triangles grid_triangles(int n) {
+  Triangles F(2 * n * n, 3);
   auto id = [&](int i, int j) { return Index(i * (n + 1) + j); };
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j)
-      m.V.row(id(i, j)) = (origin + u * (double(i) / n) + v * (double(j) / n)).transpose();
   Index f = 0;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       if ((i + j) % 2 == 0) {
-        m.F.row(f++) << id(i, j), id(i + 1, j), id(i + 1, j + 1);
-        m.F.row(f++) << id(i, j), id(i + 1, j + 1), id(i, j + 1);
+        F.row(f++) << id(i, j), id(i + 1, j), id(i + 1, j + 1);
+        F.row(f++) << id(i, j), id(i + 1, j + 1), id(i, j + 1);
       } else {
-        m.F.row(f++) << id(i, j), id(i + 1, j), id(i, j + 1);
-        m.F.row(f++) << id(i + 1, j), id(i + 1, j + 1), id(i, j + 1);
+        F.row(f++) << id(i, j), id(i + 1, j), id(i, j + 1);
+        F.row(f++) << id(i + 1, j), id(i + 1, j + 1), id(i, j + 1);
       }
     }
+  return F;
+}
+
+// n x n grid of quads on origin + [0,1] u + [0,1] v, own vertices, normal along u x v.
+surface::TriangleMesh grid(const Vec3& origin, const Vec3& u, const Vec3& v, int n) {
+  surface::TriangleMesh m;
+  m.V.resize((n + 1) * (n + 1), 3);
+  auto id = [&](int i, int j) { return Index(i * (n + 1) + j); };
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j)
+      m.V.row(id(i, j)) = (origin + u * (double(i) / n) + v * (double(j) / n)).transpose();
+  m.F = grid_triangles(n);
   return m;
 }
 
@@ -232,7 +270,6 @@ void saddle_curvatures(double x, double y, double& k_max, double& k_min) {
 surface::TriangleMesh graph_patch(int n, double jitter, unsigned seed) {
   surface::TriangleMesh m;
   m.V.resize((n + 1) * (n + 1), 3);
-  m.F.resize(2 * n * n, 3);
   std::mt19937 rng(seed);
   const double step = 2.0 / n;
   auto id = [&](int i, int j) { return Index(i * (n + 1) + j); };
@@ -244,17 +281,7 @@ surface::TriangleMesh graph_patch(int n, double jitter, unsigned seed) {
       if (j > 0 && j < n) y += jitter * step * dy;
       m.V.row(id(i, j)) << x, y, saddle(x, y);
     }
-  Index f = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      if ((i + j) % 2 == 0) {
-        m.F.row(f++) << id(i, j), id(i + 1, j), id(i + 1, j + 1);
-        m.F.row(f++) << id(i, j), id(i + 1, j + 1), id(i, j + 1);
-      } else {
-        m.F.row(f++) << id(i, j), id(i + 1, j), id(i, j + 1);
-        m.F.row(f++) << id(i + 1, j), id(i + 1, j + 1), id(i, j + 1);
-      }
-    }
+  m.F = grid_triangles(n);
   return m;
 }
 
@@ -312,10 +339,7 @@ TEST_CASE("jittered sphere: median error below 5%") {
   // error here is tiny; the jittered torus below is the discriminating irregular case.
   const auto m = jittered_sphere(5, 0.3, 20240601u);
   for (int rings : {0, 2}) {
-    curvature::Options options;
-    options.smoothing_rings = rings;
-    const auto c = estimate_curvatures(m, options);
-    check_invariants(m, c);
+    const auto c = checked_curvatures(m, rings);
     std::vector<double> e1, e2;
     sphere_errors(c, 1.0, e1, e2);
     const double k1_median = median(e1), k1_p95 = percentile(e1, 0.95);
@@ -334,10 +358,7 @@ TEST_CASE("cylinder: k1 = 1/r around, k2 = 0 along, t2 along the axis") {
   const auto m = shapes::cylinder(1.0, 10.0, 128, 200);
   const Vec3 axis(0, 0, 1);
   for (int rings : {0, 2}) {
-    curvature::Options options;
-    options.smoothing_rings = rings;
-    const auto c = estimate_curvatures(m, options);
-    check_invariants(m, c);
+    const auto c = checked_curvatures(m, rings);
     std::vector<double> e1, k2, align;
     for (Index v = 0; v < m.num_vertices(); ++v) {
       const Vec3 p = m.vertex(v);
@@ -366,27 +387,14 @@ TEST_CASE("torus: 1/r across the tube, cos(phi) / (R + r cos(phi)) along it") {
   const double R = 3, r = 1;
   const auto m = shapes::torus(R, r, 400, 130);
   for (int rings : {0, 2}) {
-    curvature::Options options;
-    options.smoothing_rings = rings;
-    const auto c = estimate_curvatures(m, options);
-    check_invariants(m, c);
+    const auto c = checked_curvatures(m, rings);
     std::vector<double> across_error, along_error, misaligned;
     for (Index v = 0; v < m.num_vertices(); ++v) {
-      const Vec3 p = m.vertex(v);
-      const double rho = std::hypot(p.x(), p.y());
-      const double theta = std::atan2(p.y(), p.x()), phi = std::atan2(p.z(), rho - R);
-      const Vec3 around_tube(-std::sin(phi) * std::cos(theta), -std::sin(phi) * std::sin(theta),
-                             std::cos(phi));
-      const double along_true = std::cos(phi) / (R + r * std::cos(phi));
-      // Assign k1/k2 by direction: whichever of t1, t2 follows the tube's circle.
-      const bool t1_across =
-          std::abs(row(c.t1, v).dot(around_tube)) >= std::abs(row(c.t2, v).dot(around_tube));
-      const double across = t1_across ? c.k1[v] : c.k2[v];
-      const double along = t1_across ? c.k2[v] : c.k1[v];
-      const Vec3 t_across = t1_across ? row(c.t1, v) : row(c.t2, v);
-      misaligned.push_back(1 - std::abs(t_across.dot(around_tube)));
-      across_error.push_back(std::abs(across * r - 1));
-      if (std::abs(along_true) > 0.05) along_error.push_back(std::abs(along / along_true - 1));
+      const auto t = on_tube(m, c, v, R);
+      const double along_true = std::cos(t.phi) / (R + r * std::cos(t.phi));
+      misaligned.push_back(1 - std::abs(t.t_across.dot(t.around_tube)));
+      across_error.push_back(std::abs(t.across * r - 1));
+      if (std::abs(along_true) > 0.05) along_error.push_back(std::abs(t.along / along_true - 1));
     }
     const double across_median = median(across_error), across_p95 = percentile(across_error, 0.95),
                  across_max = percentile(across_error, 1.0);
@@ -423,23 +431,12 @@ TEST_CASE("jittered torus: irregular mesh, smoothing reduces the error") {
   }
   double previous_median = 1e9, previous_p95 = 1e9;
   for (int rings : {0, 1, 2}) {
-    curvature::Options options;
-    options.smoothing_rings = rings;
-    const auto c = estimate_curvatures(m, options);
-    check_invariants(m, c);
+    const auto c = checked_curvatures(m, rings);
     std::vector<double> error;  // |κ - truth| · r, both directions
     for (Index v = 0; v < m.num_vertices(); ++v) {
-      const Vec3 p = m.vertex(v);
-      const double rho = std::hypot(p.x(), p.y());
-      const double theta = std::atan2(p.y(), p.x()), phi = std::atan2(p.z(), rho - R);
-      const Vec3 around_tube(-std::sin(phi) * std::cos(theta), -std::sin(phi) * std::sin(theta),
-                             std::cos(phi));
-      const bool t1_across =
-          std::abs(row(c.t1, v).dot(around_tube)) >= std::abs(row(c.t2, v).dot(around_tube));
-      const double across = t1_across ? c.k1[v] : c.k2[v];
-      const double along = t1_across ? c.k2[v] : c.k1[v];
-      error.push_back(std::max(std::abs(across - 1 / r),
-                               std::abs(along - std::cos(phi) / (R + r * std::cos(phi)))) *
+      const auto t = on_tube(m, c, v, R);
+      error.push_back(std::max(std::abs(t.across - 1 / r),
+                               std::abs(t.along - std::cos(t.phi) / (R + r * std::cos(t.phi)))) *
                       r);
     }
     const double error_median = median(error), error_p95 = percentile(error, 0.95);
@@ -459,10 +456,7 @@ TEST_CASE("box split into 6 flat patches: zero curvature everywhere, boundaries 
   const auto m = split_box(Vec3(-1, 0, 2), Vec3(2, 1, 3.5), 12);
   REQUIRE(m.num_vertices() == 6 * 13 * 13);
   for (int rings : {0, 3}) {
-    curvature::Options options;
-    options.smoothing_rings = rings;
-    const auto c = estimate_curvatures(m, options);
-    check_invariants(m, c);
+    const auto c = checked_curvatures(m, rings);
     double k_max = 0, normal_error = 0;
     for (Index f = 0; f < m.num_triangles(); ++f) {
       const Vec3 nf =

@@ -2,37 +2,19 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <vector>
 
+#include "random_points.hpp"
 #include "shapes/shapes.hpp"
 #include "spatial/closest_point.hpp"
 #include "spatial/triangle_bvh.hpp"
 
 using namespace octometric;
 using spatial::closest_point_on_triangle;
+using testing::point_on_triangles;
+using testing::Random;
 
 namespace {
-
-// Deterministic uniform doubles from the 53 high bits of mt19937_64.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform() { return double(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  // Each draw in its own statement: argument evaluation order is unspecified in C++, so
-  // Vec3(uniform(), uniform(), uniform()) would differ between compilers.
-  Vec3 point(double lo, double hi) { return point(Vec3::Constant(lo), Vec3::Constant(hi)); }
-  Vec3 point(const Vec3& lo, const Vec3& hi) {
-    Vec3 p;
-    for (int k = 0; k < 3; ++k) p[k] = uniform(lo[k], hi[k]);
-    return p;
-  }
-  Index below(Index n) { return Index(engine_() % std::uint64_t(n)); }
-
- private:
-  std::mt19937_64 engine_;
-};
 
 double segment_squared_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 d = b - a;
@@ -131,11 +113,7 @@ std::vector<Vec3> queries(Random& rng, const surface::TriangleMesh& m, int n) {
         q.push_back(rng.point(lo, lo + size));
         break;
       case 1: {
-        const Index f = rng.below(m.num_triangles());
-        double u = rng.uniform(), v = rng.uniform();
-        if (u + v > 1) u = 1 - u, v = 1 - v;
-        const Vec3 on = m.corner(f, 0) + u * (m.corner(f, 1) - m.corner(f, 0)) +
-                        v * (m.corner(f, 2) - m.corner(f, 0));
+        const Vec3 on = point_on_triangles(rng, m);
         const double offset = std::pow(10.0, rng.uniform(-6, -1)) * diag;
         q.push_back(on + offset * rng.point(-1, 1));
         break;

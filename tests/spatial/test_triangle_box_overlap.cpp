@@ -1,36 +1,16 @@
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <random>
 #include <vector>
 
+#include "random_points.hpp"
 #include "spatial/triangle_box_overlap.hpp"
 
 using namespace octometric;
 using octometric::spatial::triangle_box_overlap;
+using testing::Random;
 
 namespace {
-
-// Deterministic uniform doubles: the 53 high bits of mt19937_64 (whose output sequence
-// the standard fixes), not std::uniform_real_distribution (implementation-defined).
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform() { return double(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  // Each draw in its own statement: argument evaluation order is unspecified in C++, so
-  // Vec3(uniform(), uniform(), uniform()) would differ between compilers.
-  Vec3 point(double lo, double hi) { return point(Vec3::Constant(lo), Vec3::Constant(hi)); }
-  Vec3 point(const Vec3& lo, const Vec3& hi) {
-    Vec3 p;
-    for (int k = 0; k < 3; ++k) p[k] = uniform(lo[k], hi[k]);
-    return p;
-  }
-  int below(int n) { return int(engine_() % std::uint64_t(n)); }
-
- private:
-  std::mt19937_64 engine_;
-};
 
 Box3 make_box(const Vec3& lo, const Vec3& hi) {
   Box3 b;

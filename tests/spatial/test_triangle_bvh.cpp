@@ -2,38 +2,19 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numeric>
-#include <random>
 #include <vector>
 
 #include "core/error.hpp"
+#include "random_points.hpp"
 #include "shapes/shapes.hpp"
 #include "spatial/triangle_box_overlap.hpp"
 #include "spatial/triangle_bvh.hpp"
 
 using namespace octometric;
 using spatial::TriangleBVH;
+using testing::Random;
 
 namespace {
-
-// Deterministic uniform doubles from the 53 high bits of mt19937_64.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform() { return double(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  // Each draw in its own statement: argument evaluation order is unspecified in C++, so
-  // Vec3(uniform(), uniform(), uniform()) would differ between compilers.
-  Vec3 point(double lo, double hi) { return point(Vec3::Constant(lo), Vec3::Constant(hi)); }
-  Vec3 point(const Vec3& lo, const Vec3& hi) {
-    Vec3 p;
-    for (int k = 0; k < 3; ++k) p[k] = uniform(lo[k], hi[k]);
-    return p;
-  }
-  Index below(Index n) { return Index(engine_() % std::uint64_t(n)); }
-
- private:
-  std::mt19937_64 engine_;
-};
 
 Box3 triangle_bounds(const surface::TriangleMesh& m, Index f) {
   Box3 b;

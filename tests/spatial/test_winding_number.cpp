@@ -3,9 +3,9 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
-#include <random>
 #include <vector>
 
+#include "random_points.hpp"
 #include "shapes/shapes.hpp"
 #include "spatial/triangle_bvh.hpp"
 #include "spatial/winding_number.hpp"
@@ -14,36 +14,12 @@ using namespace octometric;
 using spatial::triangle_solid_angle;
 using spatial::TriangleBVH;
 using spatial::winding_number_exact;
+using testing::point_on_triangles;
+using testing::Random;
 
 namespace {
 
 constexpr double pi = std::numbers::pi;
-
-// Deterministic uniform doubles from the 53 high bits of mt19937_64.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform() { return double(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  // Each draw in its own statement: argument evaluation order is unspecified in C++, so
-  // Vec3(uniform(), uniform(), uniform()) would differ between compilers.
-  Vec3 point(double lo, double hi) { return point(Vec3::Constant(lo), Vec3::Constant(hi)); }
-  Vec3 point(const Vec3& lo, const Vec3& hi) {
-    Vec3 p;
-    for (int k = 0; k < 3; ++k) p[k] = uniform(lo[k], hi[k]);
-    return p;
-  }
-  Index below(Index n) { return Index(engine_() % std::uint64_t(n)); }
-  Vec3 direction() {
-    for (;;) {
-      const Vec3 v = point(-1, 1);
-      if (v.squaredNorm() > 1e-4 && v.squaredNorm() <= 1) return v.normalized();
-    }
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
 
 surface::TriangleMesh reversed(surface::TriangleMesh m) {
   m.F.col(1).swap(m.F.col(2));
@@ -63,11 +39,7 @@ std::vector<Vec3> near_points(Random& rng, const surface::TriangleMesh& m, int n
   const double size = bounding_box(m.V).diagonal();
   std::vector<Vec3> pts;
   for (int i = 0; i < n; ++i) {
-    const Index f = rng.below(m.num_triangles());
-    double u = rng.uniform(), v = rng.uniform();
-    if (u + v > 1) u = 1 - u, v = 1 - v;
-    const Vec3 on = m.corner(f, 0) + u * (m.corner(f, 1) - m.corner(f, 0)) +
-                    v * (m.corner(f, 2) - m.corner(f, 0));
+    const Vec3 on = point_on_triangles(rng, m);
     const double offset = std::pow(10.0, rng.uniform(-3, -1)) * size;
     pts.push_back(on + offset * rng.direction());
   }

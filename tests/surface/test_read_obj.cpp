@@ -1,52 +1,16 @@
 #include <catch2/catch.hpp>
-#include <filesystem>
-#include <fstream>
 #include <string>
-#include <vector>
 
 #include "core/error.hpp"
+#include "reader_test_support.hpp"
 #include "surface/read_obj.hpp"
-#include "temp_dir.hpp"
 
 using namespace octometric;
 using surface::read_obj;
+using testing::MessageContains;
+using testing::ScratchDir;
 
 namespace {
-
-// A fresh temporary folder (removed with its contents) that fixture files are written to.
-class ScratchDir {
- public:
-  std::filesystem::path write(const std::string& name, const std::string& bytes) const {
-    const auto path = dir_ / name;
-    std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-    return path;
-  }
-  std::filesystem::path path(const std::string& name) const { return dir_ / name; }
-
- private:
-  testing::TempDir dir_{"read_obj"};
-};
-
-// The exception message is one line and contains every part.
-class MessageContains : public Catch::MatcherBase<std::exception> {
- public:
-  explicit MessageContains(std::vector<std::string> parts) : parts_(std::move(parts)) {}
-  bool match(const std::exception& e) const override {
-    const std::string what = e.what();
-    if (what.find('\n') != std::string::npos) return false;
-    for (const auto& p : parts_)
-      if (what.find(p) == std::string::npos) return false;
-    return true;
-  }
-  std::string describe() const override {
-    std::string d = "is one line and contains";
-    for (const auto& p : parts_) d += " '" + p + "'";
-    return d;
-  }
-
- private:
-  std::vector<std::string> parts_;
-};
 
 const std::string square_and_triangle =
     "# a comment\n"
@@ -71,7 +35,7 @@ const std::string square_and_triangle =
 }  // namespace
 
 TEST_CASE("read_obj: vertices, faces of every corner form, fanned polygons") {
-  ScratchDir dir;
+  ScratchDir dir("read_obj");
   const auto m = read_obj(dir.write("mixed.obj", square_and_triangle));
   Points v(5, 3);
   v << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5, 0.5, -0.275;
@@ -82,7 +46,7 @@ TEST_CASE("read_obj: vertices, faces of every corner form, fanned polygons") {
 }
 
 TEST_CASE("read_obj: CRLF lines, faces before their vertices, vertices only") {
-  ScratchDir dir;
+  ScratchDir dir("read_obj");
   const auto m = read_obj(dir.write("crlf.obj", "f 1 2 3\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\n"));
   REQUIRE(m.num_vertices() == 3);
   REQUIRE(m.num_triangles() == 1);
@@ -96,7 +60,7 @@ TEST_CASE("read_obj: CRLF lines, faces before their vertices, vertices only") {
 }
 
 TEST_CASE("read_obj: face indices out of range") {
-  ScratchDir dir;
+  ScratchDir dir("read_obj");
   const std::string verts = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
   SECTION("past the last vertex") {
     const auto p = dir.write("past.obj", verts + "f 1 2 3\nf 1 2 4\n");
@@ -123,7 +87,7 @@ TEST_CASE("read_obj: face indices out of range") {
 }
 
 TEST_CASE("read_obj: garbage, NaN and infinite coordinates, short faces, empty file") {
-  ScratchDir dir;
+  ScratchDir dir("read_obj");
   const auto a = dir.write("garbage.obj", "v 0 0 0\nv 1 zero 0\n");
   REQUIRE_THROWS_MATCHES(
       read_obj(a), BadInput,

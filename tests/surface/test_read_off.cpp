@@ -1,52 +1,16 @@
 #include <catch2/catch.hpp>
-#include <filesystem>
-#include <fstream>
 #include <string>
-#include <vector>
 
 #include "core/error.hpp"
+#include "reader_test_support.hpp"
 #include "surface/read_off.hpp"
-#include "temp_dir.hpp"
 
 using namespace octometric;
 using surface::read_off;
+using testing::MessageContains;
+using testing::ScratchDir;
 
 namespace {
-
-// A fresh temporary folder (removed with its contents) that fixture files are written to.
-class ScratchDir {
- public:
-  std::filesystem::path write(const std::string& name, const std::string& bytes) const {
-    const auto path = dir_ / name;
-    std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-    return path;
-  }
-  std::filesystem::path path(const std::string& name) const { return dir_ / name; }
-
- private:
-  testing::TempDir dir_{"read_off"};
-};
-
-// The exception message is one line and contains every part.
-class MessageContains : public Catch::MatcherBase<std::exception> {
- public:
-  explicit MessageContains(std::vector<std::string> parts) : parts_(std::move(parts)) {}
-  bool match(const std::exception& e) const override {
-    const std::string what = e.what();
-    if (what.find('\n') != std::string::npos) return false;
-    for (const auto& p : parts_)
-      if (what.find(p) == std::string::npos) return false;
-    return true;
-  }
-  std::string describe() const override {
-    std::string d = "is one line and contains";
-    for (const auto& p : parts_) d += " '" + p + "'";
-    return d;
-  }
-
- private:
-  std::vector<std::string> parts_;
-};
 
 // A square pyramid: 5 vertices, a quad base (fanned) and 4 triangles.
 const std::string pyramid =
@@ -83,14 +47,14 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 }  // namespace
 
 TEST_CASE("read_off: plain OFF with comments, face colours and a fanned quad") {
-  ScratchDir dir;
+  ScratchDir dir("read_off");
   const auto m = read_off(dir.write("pyramid.off", pyramid));
   CHECK(m.V == pyramid_vertices());
   CHECK(m.F == pyramid_triangles());
 }
 
 TEST_CASE("read_off: header variants") {
-  ScratchDir dir;
+  ScratchDir dir("read_off");
   SECTION("counts on the header line, CRLF") {
     std::string s;
     for (const char c : replace(pyramid, "OFF\n# a square pyramid\n5 5 8\n", "OFF 5 5 0\n")) {
@@ -130,7 +94,7 @@ TEST_CASE("read_off: header variants") {
 }
 
 TEST_CASE("read_off: counts of 10^12 are refused before allocating") {
-  ScratchDir dir;
+  ScratchDir dir("read_off");
   const auto p = dir.write("huge_v.off", replace(pyramid, "5 5 8", "1000000000000 5 8"));
   REQUIRE_THROWS_MATCHES(read_off(p), BadInput,
                          MessageContains({p.string() + ": line 3:",
@@ -144,7 +108,7 @@ TEST_CASE("read_off: counts of 10^12 are refused before allocating") {
 }
 
 TEST_CASE("read_off: truncated files") {
-  ScratchDir dir;
+  ScratchDir dir("read_off");
   const auto p = dir.write("few_vertices.off",
                            "OFF\n5 0 0\n0.0 0.0 0.0\n1.0 0.0 0.0\n1.0 1.0 0.0\n0.0 1.0 0.0\n");
   REQUIRE_THROWS_MATCHES(read_off(p), BadInput,
@@ -165,7 +129,7 @@ TEST_CASE("read_off: truncated files") {
 }
 
 TEST_CASE("read_off: out-of-range indices, garbage, NaN and infinite coordinates") {
-  ScratchDir dir;
+  ScratchDir dir("read_off");
   const auto a = dir.write("past.off", replace(pyramid, "3 3 0 4", "3 3 0 5"));
   REQUIRE_THROWS_MATCHES(
       read_off(a), BadInput,

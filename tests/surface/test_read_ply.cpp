@@ -3,55 +3,20 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "reader_test_support.hpp"
 #include "surface/read_ply.hpp"
-#include "temp_dir.hpp"
 
 using namespace octometric;
 using surface::read_ply;
+using testing::MessageContains;
+using testing::ScratchDir;
 
 namespace {
-
-// A fresh temporary folder (removed with its contents) that fixture files are written to.
-class ScratchDir {
- public:
-  std::filesystem::path write(const std::string& name, const std::string& bytes) const {
-    const auto path = dir_ / name;
-    std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-    return path;
-  }
-  std::filesystem::path path(const std::string& name) const { return dir_ / name; }
-
- private:
-  testing::TempDir dir_{"read_ply"};
-};
-
-// The exception message is one line and contains every part.
-class MessageContains : public Catch::MatcherBase<std::exception> {
- public:
-  explicit MessageContains(std::vector<std::string> parts) : parts_(std::move(parts)) {}
-  bool match(const std::exception& e) const override {
-    const std::string what = e.what();
-    if (what.find('\n') != std::string::npos) return false;
-    for (const auto& p : parts_)
-      if (what.find(p) == std::string::npos) return false;
-    return true;
-  }
-  std::string describe() const override {
-    std::string d = "is one line and contains";
-    for (const auto& p : parts_) d += " '" + p + "'";
-    return d;
-  }
-
- private:
-  std::vector<std::string> parts_;
-};
 
 const double quiet_nan = std::numeric_limits<double>::quiet_NaN();
 
@@ -170,7 +135,7 @@ void check_pyramid(const surface::TriangleMesh& m) {
 }  // namespace
 
 TEST_CASE("read_ply: ascii, binary little and big endian give the exact mesh") {
-  ScratchDir dir;
+  ScratchDir dir("read_ply");
   PlyLayout l;
   l.format = GENERATE(as<std::string>{}, "ascii", "binary_little_endian", "binary_big_endian");
   l.xyz_type = GENERATE(as<std::string>{}, "float", "double");
@@ -188,7 +153,7 @@ TEST_CASE("read_ply: ascii, binary little and big endian give the exact mesh") {
 }
 
 TEST_CASE("read_ply: CRLF header, no faces, vertices only") {
-  ScratchDir dir;
+  ScratchDir dir("read_ply");
   std::string h = header(PlyLayout{});
   std::string crlf;
   for (const char c : h) {
@@ -212,7 +177,7 @@ TEST_CASE("read_ply: CRLF header, no faces, vertices only") {
 }
 
 TEST_CASE("read_ply: counts of 10^12 are refused before allocating") {
-  ScratchDir dir;
+  ScratchDir dir("read_ply");
   for (const std::string format : {"ascii", "binary_little_endian"}) {
     PlyLayout l;
     l.format = format;
@@ -228,7 +193,7 @@ TEST_CASE("read_ply: counts of 10^12 are refused before allocating") {
 }
 
 TEST_CASE("read_ply: truncated files") {
-  ScratchDir dir;
+  ScratchDir dir("read_ply");
   PlyLayout l;
   l.format = "binary_little_endian";
   const std::string h = header(l), b = body(l);
@@ -263,7 +228,7 @@ TEST_CASE("read_ply: truncated files") {
 }
 
 TEST_CASE("read_ply: face indices out of range") {
-  ScratchDir dir;
+  ScratchDir dir("read_ply");
   for (const std::string format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
     PlyLayout l;
     l.format = format;
@@ -280,7 +245,7 @@ TEST_CASE("read_ply: face indices out of range") {
 }
 
 TEST_CASE("read_ply: NaN and infinite coordinates, garbage tokens") {
-  ScratchDir dir;
+  ScratchDir dir("read_ply");
   for (const std::string format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
     for (const std::string type : {"float", "double"}) {
       for (const double bad : {quiet_nan, std::numeric_limits<double>::infinity()}) {
@@ -318,7 +283,7 @@ TEST_CASE("read_ply: NaN and infinite coordinates, garbage tokens") {
 }
 
 TEST_CASE("read_ply: malformed headers") {
-  ScratchDir dir;
+  ScratchDir dir("read_ply");
   const std::string h = header(PlyLayout{});
   const std::string b = body(PlyLayout{});
   auto with = [&](const std::string& from, const std::string& to) {

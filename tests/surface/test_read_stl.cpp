@@ -10,50 +10,17 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "reader_test_support.hpp"
 #include "shapes/shapes.hpp"
 #include "surface/read_stl.hpp"
-#include "temp_dir.hpp"
 
 using namespace octometric;
 using surface::read_stl;
 using surface::write_stl_binary;
+using testing::MessageContains;
+using testing::ScratchDir;
 
 namespace {
-
-// A fresh temporary folder (removed with its contents) that fixture files are written to.
-class ScratchDir {
- public:
-  std::filesystem::path write(const std::string& name, const std::string& bytes) const {
-    const auto path = dir_ / name;
-    std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-    return path;
-  }
-  std::filesystem::path path(const std::string& name) const { return dir_ / name; }
-
- private:
-  testing::TempDir dir_{"read_stl"};
-};
-
-// The exception message is one line and contains every part.
-class MessageContains : public Catch::MatcherBase<std::exception> {
- public:
-  explicit MessageContains(std::vector<std::string> parts) : parts_(std::move(parts)) {}
-  bool match(const std::exception& e) const override {
-    const std::string what = e.what();
-    if (what.find('\n') != std::string::npos) return false;
-    for (const auto& p : parts_)
-      if (what.find(p) == std::string::npos) return false;
-    return true;
-  }
-  std::string describe() const override {
-    std::string d = "is one line and contains";
-    for (const auto& p : parts_) d += " '" + p + "'";
-    return d;
-  }
-
- private:
-  std::vector<std::string> parts_;
-};
 
 std::string read_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -112,9 +79,9 @@ const std::string two_facets =
 }  // namespace
 
 TEST_CASE("read_stl: binary round trip of an icosphere gives three fresh corners per triangle") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   const auto sphere = shapes::icosphere(1.5, 2, Vec3(0.25, -1, 2));
-  const auto path = dir.path("sphere.stl");
+  const auto path = dir / "sphere.stl";
   write_stl_binary(path, sphere);
   REQUIRE(std::filesystem::file_size(path) == 84 + 50 * std::uintmax_t(sphere.num_triangles()));
 
@@ -130,9 +97,9 @@ TEST_CASE("read_stl: binary round trip of an icosphere gives three fresh corners
 }
 
 TEST_CASE("read_stl: write_stl_binary stores outward unit normals") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   const auto sphere = shapes::icosphere(1.0, 1);
-  const auto path = dir.path("normals.stl");
+  const auto path = dir / "normals.stl";
   write_stl_binary(path, sphere);
   const std::string bytes = read_bytes(path);
   REQUIRE(bytes.compare(0, 5, "solid") != 0);
@@ -147,7 +114,7 @@ TEST_CASE("read_stl: write_stl_binary stores outward unit normals") {
 }
 
 TEST_CASE("read_stl: ASCII facets give exact vertices") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   const auto m = read_stl(dir.write("two.stl", two_facets));
   REQUIRE(m.num_triangles() == 2);
   REQUIRE(m.num_vertices() == 6);
@@ -160,7 +127,7 @@ TEST_CASE("read_stl: ASCII facets give exact vertices") {
 }
 
 TEST_CASE("read_stl: ASCII keywords in any case, several solids, CRLF, NaN normals, polygons") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   const std::string text =
       "SOLID part1\r\n"
       "FACET NORMAL nan nan nan\r\n"
@@ -185,7 +152,7 @@ TEST_CASE("read_stl: ASCII keywords in any case, several solids, CRLF, NaN norma
 }
 
 TEST_CASE("read_stl: a binary file whose header starts with 'solid' reads as binary") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   std::string header = "solid binary but pretending";
   header.resize(80, ' ');  // padded with spaces, like some CAD exporters do
   const auto m = read_stl(
@@ -198,7 +165,7 @@ TEST_CASE("read_stl: a binary file whose header starts with 'solid' reads as bin
 }
 
 TEST_CASE("read_stl: zero triangles is not a reader error") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   const auto a = read_stl(dir.write("empty_ascii.stl", "solid nothing\nendsolid nothing\n"));
   CHECK(a.num_triangles() == 0);
   CHECK(a.num_vertices() == 0);
@@ -208,8 +175,8 @@ TEST_CASE("read_stl: zero triangles is not a reader error") {
 }
 
 TEST_CASE("read_stl: truncated binary STL") {
-  ScratchDir dir;
-  const auto path = dir.path("whole.stl");
+  ScratchDir dir("read_stl");
+  const auto path = dir / "whole.stl";
   write_stl_binary(path, shapes::icosphere(1.0, 1));  // 80 triangles, 4084 bytes
   std::string bytes = read_bytes(path);
   bytes.resize(bytes.size() - 30);
@@ -222,7 +189,7 @@ TEST_CASE("read_stl: truncated binary STL") {
 }
 
 TEST_CASE("read_stl: binary triangle count that disagrees with the size") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   std::string bytes =
       binary_stl("mesh", {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 1, 1, 0, 1, 0, 1, 1}});
   SECTION("count too small") {
@@ -251,7 +218,7 @@ TEST_CASE("read_stl: binary triangle count that disagrees with the size") {
 }
 
 TEST_CASE("read_stl: ASCII garbage tokens name the line and the token") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   std::string text = two_facets;
   text.replace(text.find("vertex 1 0 0"), 12, "vertex 1 abc 0");
   const auto p = dir.write("garbage.stl", text);
@@ -274,7 +241,7 @@ TEST_CASE("read_stl: ASCII garbage tokens name the line and the token") {
 }
 
 TEST_CASE("read_stl: NaN and infinite coordinates") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   for (const std::string bad : {"nan", "NaN", "inf", "-Infinity", "1e999"}) {
     std::string text = two_facets;
     text.replace(text.find("vertex +3 4 5"), 13, "vertex +3 " + bad + " 5");
@@ -293,7 +260,7 @@ TEST_CASE("read_stl: NaN and infinite coordinates") {
 }
 
 TEST_CASE("read_stl: truncated ASCII STL, empty and unrecognisable files") {
-  ScratchDir dir;
+  ScratchDir dir("read_stl");
   const std::string cut = two_facets.substr(0, two_facets.find("endloop\n  endfacet\nendsolid"));
   const auto a = dir.write("cut_facet.stl", cut);
   REQUIRE_THROWS_MATCHES(read_stl(a), BadInput,
@@ -311,6 +278,6 @@ TEST_CASE("read_stl: truncated ASCII STL, empty and unrecognisable files") {
                            "endloop\nendfacet\nendsolid s\n");
   REQUIRE_THROWS_MATCHES(read_stl(e), BadInput,
                          MessageContains({e.string(), "line 6", "facet with 2 vertices"}));
-  REQUIRE_THROWS_MATCHES(read_stl(dir.path("missing.stl")), BadInput,
+  REQUIRE_THROWS_MATCHES(read_stl(dir / "missing.stl"), BadInput,
                          MessageContains({"missing.stl", "no such file"}));
 }
