@@ -6,16 +6,11 @@
 // from outside) surface, 0 outside, fractional near holes. The hierarchical O(log F)
 // evaluation is TriangleBVH::winding_number; these are the exact per-triangle term and
 // the O(F) reference sum.
+#include "core/solid_angle.hpp"
 #include "core/types.hpp"
 #include "surface/triangle_mesh.hpp"
 
 namespace octometric::spatial {
-
-/// Signed solid angle in [-2π, 2π] subtended at p by triangle (a, b, c): positive when p
-/// sees the triangle clockwise, i.e. p is behind it (on the side opposite to its
-/// counter-clockwise normal). ~0 for degenerate triangles and for p in the triangle's
-/// plane outside it; meaningless for p on the triangle itself.
-double triangle_solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// Exact winding number of `mesh` at p, O(#F): the reference the BVH is tested against.
 double winding_number_exact(const surface::TriangleMesh& mesh, const Vec3& p);

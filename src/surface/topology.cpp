@@ -1,5 +1,7 @@
 #include "surface/topology.hpp"
 
+#include "core/solid_angle.hpp"
+
 #include <algorithm>
 #include <cstdint>
 #include <utility>
@@ -344,6 +346,47 @@ TopologyReport analyze_topology(const TriangleMesh& mesh) {
   return rep;
 }
 
+namespace {
+
+// For each closed orientable region: how many other closed orientable regions enclose
+// it, tested by the exact winding number of each candidate at one of its vertices
+// (|w| > 1/2: inside, whatever the candidate's orientation). Candidates whose bounding
+// box does not contain the point are skipped, so well-separated parts cost nothing.
+std::vector<int> nesting_depth(const TriangleMesh& mesh, const OrientationRegions& regions) {
+  const auto nR = static_cast<size_t>(regions.count);
+  std::vector<int> depth(nR, 0);
+  std::vector<Index> shells;
+  for (size_t r = 0; r < nR; ++r)
+    if (regions.closed[r] && regions.orientable[r]) shells.push_back(Index(r));
+  if (shells.size() < 2) return depth;
+  std::vector<std::vector<Index>> tris(nR);
+  std::vector<Box3> box(nR);
+  for (Index f = 0; f < mesh.num_triangles(); ++f) {
+    const auto r = size_t(regions.tri2region[f]);
+    if (!(regions.closed[r] && regions.orientable[r])) continue;
+    tris[r].push_back(f);
+    for (int c = 0; c < 3; ++c) box[r].extend(mesh.corner(f, c));
+  }
+  for (Index r : shells) {
+    const Vec3 p = mesh.corner(tris[size_t(r)].front(), 0);
+    for (Index s : shells) {
+      if (s == r) continue;
+      const Box3& b = box[size_t(s)];
+      if ((p.array() < b.min.array()).any() || (p.array() > b.max.array()).any()) continue;
+      double omega = 0;
+      for (Index f : tris[size_t(s)]) {  // with the region's consistent orientation
+        const double o =
+            triangle_solid_angle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
+        omega += regions.flip[f] ? -o : o;
+      }
+      if (std::abs(omega) > 2 * std::numbers::pi) ++depth[size_t(r)];
+    }
+  }
+  return depth;
+}
+
+}  // namespace
+
 Index orient_consistently(TriangleMesh& mesh) {
   const MeshEdges me = mesh_edges(mesh);
   const OrientationRegions regions = orientation_regions(mesh, me);
@@ -367,10 +410,13 @@ Index orient_consistently(TriangleMesh& mesh) {
       vol6[reg] += regions.flip[f] ? -d : d;
     }
   }
+  // A closed shell inside an odd number of other closed shells bounds a cavity: it faces
+  // inward (negative volume); at even depth it faces outward.
+  const std::vector<int> depth = nesting_depth(mesh, regions);
   std::vector<std::uint8_t> invert(nR, 0);
   for (size_t r = 0; r < nR; ++r)
     invert[r] = regions.closed[r] && regions.orientable[r]
-                    ? vol6[r] < 0
+                    ? (vol6[r] < 0) != (depth[r] % 2 == 1)
                     : 2 * std::int64_t(flips[r]) > std::int64_t(size[r]);
   Index flipped = 0;
   for (Index f = 0; f < nF; ++f)

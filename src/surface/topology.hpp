@@ -56,11 +56,12 @@ struct TopologyReport {
 TopologyReport analyze_topology(const TriangleMesh& mesh);
 
 /// Flips triangles so that each manifold, orientable component is consistently
-/// oriented, and closed components enclose positive volume. Nested shells are oriented
-/// by their own volume, each outward: the inner wall of a hollow ball ends up facing the
-/// material rather than the cavity, so callers needing solid-modelling orientation must
-/// decide nesting themselves. Orientation propagates across manifold edges only, from
-/// the lowest triangle of each region; an open region keeps the orientation of the
+/// oriented and every closed component faces away from the material: outward when it is
+/// nested in an even number of other closed components (0: an outer skin), inward when
+/// odd (a cavity wall). Nesting is decided by exact winding numbers, so a sphere inside a
+/// hollow shell comes out as skin +, cavity −, inner sphere +. Orientation propagates
+/// across manifold edges only, from the lowest triangle of each region; an open region
+/// keeps the orientation of the
 /// majority of its triangles (ties: of its lowest triangle). Deterministic.
 /// Returns the number of triangles flipped.
 Index orient_consistently(TriangleMesh& mesh);

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "curvature/estimate_curvatures.hpp"
@@ -84,10 +85,17 @@ TEST_CASE("every shared model loads with its documented defects") {
     // Orientation is repaired wherever a consistent one exists.
     CHECK(s.topology.inconsistent_edges == 0);
     std::vector<int> genus;
+    double volume = 0;
+    int cavities = 0;
     for (const auto& c : s.topology.component) {
       genus.push_back(c.genus);
-      if (c.closed) CHECK(c.signed_volume > 0);
+      if (!c.closed) continue;
+      volume += c.signed_volume;
+      cavities += c.signed_volume < 0;
     }
+    CHECK(volume > 0);
+    // Only sphere_in_shell has a closed shell inside another: the cavity wall faces in.
+    CHECK(cavities == (std::string(e.file) == "sphere_in_shell.off" ? 1 : 0));
     CHECK(genus == e.genus);
     CHECK(std::abs(s.patches.count - e.patches) <= std::max<Index>(1, e.patches / 20));
   }

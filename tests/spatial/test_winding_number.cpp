@@ -11,7 +11,7 @@
 #include "spatial/winding_number.hpp"
 
 using namespace octometric;
-using spatial::triangle_solid_angle;
+using octometric::triangle_solid_angle;
 using spatial::TriangleBVH;
 using spatial::winding_number_exact;
 using testing::point_on_triangles;

@@ -292,17 +292,20 @@ TEST_CASE("topology: orientation", "[topology][orient]") {
     CHECK(surface::orient_consistently(m) == 0);
     CHECK(m.F == box.F);
   }
-  SECTION("nested shells: each oriented by its own volume") {
-    const TriangleMesh outer = shapes::icosphere(2, 2);
-    std::vector<Index> all;
-    for (Index f = 0; f < outer.num_triangles(); ++f) all.push_back(f);
-    const TriangleMesh inner = flipped(shapes::icosphere(1, 2), all);  // cavity wall, inward
-    TriangleMesh m = shapes::concatenate(outer, inner);
-    CHECK(surface::orient_consistently(m) == inner.num_triangles());
+  SECTION("nested shells: a cavity wall faces inward, a ball inside it outward") {
+    // Hollow ball (outer r = 3, cavity r = 2) with a ball of r = 1 in the cavity, all
+    // three given outward: the cavity wall must be turned inward, nothing else.
+    const TriangleMesh cavity = shapes::icosphere(2, 2);
+    TriangleMesh m = shapes::concatenate(shapes::concatenate(shapes::icosphere(3, 2), cavity),
+                                         shapes::icosphere(1, 2));
+    CHECK(surface::orient_consistently(m) == cavity.num_triangles());
     const surface::TopologyReport t = surface::analyze_topology(m);
-    REQUIRE(t.components == 2);
+    REQUIRE(t.components == 3);
     CHECK(t.component[0].signed_volume > 0);
-    CHECK(t.component[1].signed_volume > 0);
+    CHECK(t.component[1].signed_volume < 0);
+    CHECK(t.component[2].signed_volume > 0);
+    // Given the right way already, nothing is flipped.
+    CHECK(surface::orient_consistently(m) == 0);
   }
   SECTION("an open surface keeps its majority orientation") {
     // The box without its triangles on the x = 1 face.
