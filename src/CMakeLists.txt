@@ -3,6 +3,7 @@ add_subdirectory(shapes)
 add_subdirectory(surface)
 add_subdirectory(curvature)
 add_subdirectory(spatial)
+add_subdirectory(octree)
 add_subdirectory(io)
 add_subdirectory(pipeline)
 
@@ -10,5 +11,6 @@ add_library(octometric_octometric INTERFACE)
 add_library(octometric::octometric ALIAS octometric_octometric)
 set_target_properties(octometric_octometric PROPERTIES EXPORT_NAME octometric)
 target_link_libraries(octometric_octometric INTERFACE octometric::core octometric::shapes
-  octometric::surface octometric::curvature octometric::spatial octometric::io octometric::pipeline)
+  octometric::surface octometric::curvature octometric::spatial octometric::octree octometric::io
+  octometric::pipeline)
 install(TARGETS octometric_octometric EXPORT octometricTargets)

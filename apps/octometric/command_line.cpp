@@ -2,6 +2,7 @@
 
 #include <boost/program_options.hpp>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <vector>
 
@@ -22,6 +23,9 @@ const char* const kUsage =
     "  surface    read, weld, clean, orient and check the surface; find sharp features\n"
     "             and patches; estimate curvature per patch. Writes DIR/surface.vtp and\n"
     "             DIR/summary.json.\n"
+    "  octree     the surface stage, then the digital-topology octree: curvature\n"
+    "             refinement, 2:1 balance, classification, separation criterion.\n"
+    "             Writes DIR/surface.vtp, DIR/octree.vtu and DIR/summary.json.\n"
     "\n"
     "Run `octometric <command> --help` for the options of a command.\n"
     "\n"
@@ -46,8 +50,26 @@ po::options_description stage_options(pipeline::PipelineOptions& o) {
       "curvature.smoothing-rings",
       po::value(&o.curvature.smoothing_rings)->default_value(o.curvature.smoothing_rings),
       "rings of neighbours over which curvature tensors are averaged (0-8)");
+  po::options_description octree("octree stage");
+  octree.add_options()("octree.h-min", po::value(&o.octree.h_min)->default_value(o.octree.h_min),
+                       "smallest cell size, world units (0: bounding-box diagonal / 512)")(
+      "octree.h-max", po::value(&o.octree.h_max)->default_value(o.octree.h_max),
+      "largest cell size, world units (0: diagonal / 8)")(
+      "octree.curvature-angle",
+      po::value<double>()
+          ->default_value(o.octree.curvature_angle * 180 / std::numbers::pi)
+          ->notifier([&o](double deg) { o.octree.curvature_angle = deg * std::numbers::pi / 180; }),
+      "θ of the curvature target h = θ / |κ|, degrees")(
+      "octree.max-level", po::value(&o.octree.max_level)->default_value(o.octree.max_level),
+      "deepest level allowed (0: from h-min)")(
+      "octree.separation", po::value(&o.octree.separation)->default_value(o.octree.separation),
+      "refine by the separation criterion (true/false)")(
+      "octree.max-leaves", po::value(&o.octree.max_leaves)->default_value(o.octree.max_leaves),
+      "leaf budget (0: from the machine's memory); exceeding it stops with exit code 4")(
+      "octree.padding", po::value(&o.octree.padding)->default_value(o.octree.padding),
+      "root cube padding on each side, fraction of the largest extent");
   po::options_description all;
-  all.add(surface).add(curvature);
+  all.add(surface).add(curvature).add(octree);
   return all;
 }
 
@@ -72,7 +94,7 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
     return inv;
   }
   inv.command = args[0];
-  if (inv.command != "surface")
+  if (inv.command != "surface" && inv.command != "octree")
     throw BadOption("unknown command '" + inv.command + "' (run `octometric --help`)");
   args.erase(args.begin());
 

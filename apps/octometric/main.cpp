@@ -6,6 +6,7 @@
 #include "command_line.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "pipeline/run_octree.hpp"
 #include "pipeline/run_surface.hpp"
 
 namespace {
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
     set_log_quiet(inv.quiet);
     if (inv.command == "surface")
       pipeline::run_surface_command(inv.input, inv.out_dir, inv.options);
+    else if (inv.command == "octree")
+      pipeline::run_octree_command(inv.input, inv.out_dir, inv.options);
     return 0;
   } catch (const BadOption& e) {
     return fail(ExitCode::bad_option, e.what());

@@ -2,6 +2,7 @@
 // Options of a whole run: one struct per stage, composed. Command-line and INI keys are
 // `<stage>.<field-with-dashes>` (see apps/octometric/options.cpp).
 #include "curvature/estimate_curvatures.hpp"
+#include "octree/options.hpp"
 #include "surface/options.hpp"
 
 namespace octometric::pipeline {
@@ -9,11 +10,13 @@ namespace octometric::pipeline {
 struct PipelineOptions {
   surface::Options surface;
   curvature::Options curvature;
+  octree::Options octree;
   int threads = 0;  ///< 0: OpenMP default
 
   void validate() const {
     surface.validate();
     curvature.validate();
+    octree.validate();
   }
 };
 

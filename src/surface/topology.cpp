@@ -349,10 +349,13 @@ TopologyReport analyze_topology(const TriangleMesh& mesh) {
 namespace {
 
 // For each closed orientable region: how many other closed orientable regions enclose
-// it, tested by the exact winding number of each candidate at one of its vertices
-// (|w| > 1/2: inside, whatever the candidate's orientation). Candidates whose bounding
-// box does not contain the point are skipped, so well-separated parts cost nothing.
+// it. Region r is nested in s when every one of up to kSamples of its vertices (spread
+// over its triangles) lies inside s by the exact winding number of s (|w| > 1/2, whatever
+// s's orientation): a part that crosses s (an overlapping assembly part) is not nested.
+// Candidates whose bounding box does not contain r's are skipped, so well-separated parts
+// cost nothing.
 std::vector<int> nesting_depth(const TriangleMesh& mesh, const OrientationRegions& regions) {
+  constexpr size_t kSamples = 32;
   const auto nR = static_cast<size_t>(regions.count);
   std::vector<int> depth(nR, 0);
   std::vector<Index> shells;
@@ -367,19 +370,28 @@ std::vector<int> nesting_depth(const TriangleMesh& mesh, const OrientationRegion
     tris[r].push_back(f);
     for (int c = 0; c < 3; ++c) box[r].extend(mesh.corner(f, c));
   }
+  auto inside = [&](const Vec3& p, Index s) {
+    double omega = 0;
+    for (Index f : tris[size_t(s)]) {  // with the region's consistent orientation
+      const double o =
+          triangle_solid_angle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
+      omega += regions.flip[f] ? -o : o;
+    }
+    return std::abs(omega) > 2 * std::numbers::pi;
+  };
   for (Index r : shells) {
-    const Vec3 p = mesh.corner(tris[size_t(r)].front(), 0);
+    const auto& own = tris[size_t(r)];
+    const Box3& rb = box[size_t(r)];
     for (Index s : shells) {
-      if (s == r) continue;
       const Box3& b = box[size_t(s)];
-      if ((p.array() < b.min.array()).any() || (p.array() > b.max.array()).any()) continue;
-      double omega = 0;
-      for (Index f : tris[size_t(s)]) {  // with the region's consistent orientation
-        const double o =
-            triangle_solid_angle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
-        omega += regions.flip[f] ? -o : o;
-      }
-      if (std::abs(omega) > 2 * std::numbers::pi) ++depth[size_t(r)];
+      if (s == r || (rb.min.array() < b.min.array()).any() ||
+          (rb.max.array() > b.max.array()).any())
+        continue;
+      const size_t samples = std::min(kSamples, own.size());
+      bool nested = true;
+      for (size_t k = 0; k < samples && nested; ++k)
+        nested = inside(mesh.corner(own[k * own.size() / samples], 0), s);
+      depth[size_t(r)] += nested;
     }
   }
   return depth;
@@ -410,8 +422,8 @@ Index orient_consistently(TriangleMesh& mesh) {
       vol6[reg] += regions.flip[f] ? -d : d;
     }
   }
-  // A closed shell inside an odd number of other closed shells bounds a cavity: it faces
-  // inward (negative volume); at even depth it faces outward.
+  // A closed shell nested in an odd number of other closed shells bounds a cavity: it
+  // faces inward (negative volume); at even depth it faces outward.
   const std::vector<int> depth = nesting_depth(mesh, regions);
   std::vector<std::uint8_t> invert(nR, 0);
   for (size_t r = 0; r < nR; ++r)

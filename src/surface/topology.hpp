@@ -58,11 +58,12 @@ TopologyReport analyze_topology(const TriangleMesh& mesh);
 /// Flips triangles so that each manifold, orientable component is consistently
 /// oriented and every closed component faces away from the material: outward when it is
 /// nested in an even number of other closed components (0: an outer skin), inward when
-/// odd (a cavity wall). Nesting is decided by exact winding numbers, so a sphere inside a
-/// hollow shell comes out as skin +, cavity −, inner sphere +. Orientation propagates
-/// across manifold edges only, from the lowest triangle of each region; an open region
-/// keeps the orientation of the
-/// majority of its triangles (ties: of its lowest triangle). Deterministic.
+/// odd (a cavity wall). Nested means entirely inside (every sampled vertex, by exact
+/// winding numbers); a part that crosses another (an overlapping assembly part) is not
+/// nested. So a sphere inside a hollow shell comes out as skin +, cavity −, sphere +.
+/// Orientation propagates across manifold edges only, from the lowest triangle of each
+/// region; an open region keeps the orientation of the majority of its triangles (ties:
+/// of its lowest triangle). Deterministic.
 /// Returns the number of triangles flipped.
 Index orient_consistently(TriangleMesh& mesh);
 

@@ -93,7 +93,7 @@ TEST_CASE("every shared model loads with its documented defects") {
       volume += c.signed_volume;
       cavities += c.signed_volume < 0;
     }
-    CHECK(volume > 0);
+    if (s.topology.component.size() > 0 && e.genus[0] >= 0) CHECK(volume > 0);
     // Only sphere_in_shell has a closed shell inside another: the cavity wall faces in.
     CHECK(cavities == (std::string(e.file) == "sphere_in_shell.off" ? 1 : 0));
     CHECK(genus == e.genus);

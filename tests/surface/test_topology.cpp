@@ -304,8 +304,16 @@ TEST_CASE("topology: orientation", "[topology][orient]") {
     CHECK(t.component[0].signed_volume > 0);
     CHECK(t.component[1].signed_volume < 0);
     CHECK(t.component[2].signed_volume > 0);
-    // Given the right way already, nothing is flipped.
     CHECK(surface::orient_consistently(m) == 0);
+  }
+  SECTION("overlapping parts are not nested: both stay outward") {
+    // An assembly: a ball poking out of a larger one.
+    TriangleMesh m =
+        shapes::concatenate(shapes::icosphere(2, 2), shapes::icosphere(0.5, 2, Vec3(1.9, 0, 0)));
+    CHECK(surface::orient_consistently(m) == 0);
+    const surface::TopologyReport t = surface::analyze_topology(m);
+    CHECK(t.component[0].signed_volume > 0);
+    CHECK(t.component[1].signed_volume > 0);
   }
   SECTION("an open surface keeps its majority orientation") {
     // The box without its triangles on the x = 1 face.

@@ -2,3 +2,5 @@
 add_executable(bench_surface bench_surface.cpp)
 target_link_libraries(bench_surface PRIVATE octometric::octometric ${VTK_LIBRARIES}
                                             octometric_warnings)
+add_executable(bench_octree bench_octree.cpp)
+target_link_libraries(bench_octree PRIVATE octometric::octometric octometric_warnings)
