@@ -2,7 +2,8 @@
 // classification, separation) on a generated 1M-triangle torus and on a case file at a
 // fine h_min; plus 2:1 balance alone on an unbalanced tree refined around the surface.
 // Each run is a forked child so its peak RSS is its own.
-//   bench_octree [--case cases/wj-narrow/input.stl] [--case-h-min H] [--out report.json]
+//   bench_octree [--case cases/wj-narrow/input.stl] [--case-h-min H]
+//                [--case-curvature-deg DEG] [--out report.json]
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -115,7 +116,7 @@ json balance_only(const surface::TriangleMesh& mesh, int level) {
 
 int main(int argc, char** argv) {
   std::string case_path, out_path = "bench_octree.json";
-  double case_h_min = 0;
+  double case_h_min = 0, case_curvature_deg = 22.5;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--case")
@@ -135,6 +136,8 @@ int main(int argc, char** argv) {
   if (!case_path.empty()) {
     pipeline::PipelineOptions fine;
     fine.octree.h_min = case_h_min;
+    fine.octree.curvature_angle = case_curvature_deg * 3.14159265358979323846 / 180;
+    report["case_curvature_deg"] = case_curvature_deg;
     report["case"] = case_path;
     report["case_fine"] = in_child([&] { return build(io::read_surface(case_path), fine); });
   }
