@@ -17,15 +17,24 @@
 //     radial hole through the channel wall of each end bore on the -y side (a hole
 //     through a thin shell, the core-print holes of a cast jacket). Each adds one handle:
 //     genus = k + (k - 1) + 2.
-//   - Every edge is rounded with radius r_f (hg_sdf round union/intersection/difference),
-//     so the surface is smooth (C1) and the marching-cubes surface has no chamfers.
+//   - Every edge is rounded with radius r_f: the concave vertical edges where two outer
+//     circles meet by an exact rolling-ball fillet in the footprint (exact 2D distance to
+//     its boundary arcs), the others by hg_sdf round union/intersection/difference
+//     (circular for the perpendicular surfaces met here). The surface is smooth (C1), so
+//     a correct mesh of it has no sharp feature and no chamfer.
 // The implicit function (negative inside) is sampled on a vtkImageData, contoured with
-// vtkFlyingEdges3D, welded with vtkCleanPolyData, vertices projected onto the zero set
-// (Newton steps along the numerical gradient), decimated with vtkQuadricDecimation,
-// projected again. The result is checked (closed, manifold, consistently oriented
-// outward, one component, the expected genus) after a round trip through the STL file.
-// Writes DIR/input.stl, DIR/truth.json (dimensions, probes on channel mid-surfaces),
-// DIR/README.md. Exit codes: 0 success, 1 a check failed, 2 bad arguments.
+// vtkFlyingEdges3D, welded with vtkCleanPolyData, its vertices projected onto the zero
+// set (Newton steps along the numerical gradient). That mesh is then remeshed on the zero
+// set with an anisotropic, curvature-based metric (see Remesher): the chord error stays
+// below a bound, neighbouring triangles turn by less than 20-odd degrees (so no edge of
+// the smooth surface looks like a feature at feature-angle 40), and long thin triangles
+// follow the fillets instead of thousands of small ones. vtkQuadricDecimation was tried
+// first: it leaves needles (min angle 1e-4 degrees, 20% of triangles below 10 degrees)
+// that fold when projected. The result is checked (closed, manifold, consistently
+// oriented outward, one component, the expected genus, probe widths on the mesh) after a
+// round trip through the STL file. Writes DIR/input.stl, DIR/truth.json (dimensions,
+// probes on channel mid-surfaces), DIR/README.md. Exit codes: 0 success, 1 a check
+// failed, 2 bad arguments.
 #include <vtkCellArray.h>
 #include <vtkCleanPolyData.h>
 #include <vtkFlyingEdges3D.h>
@@ -343,14 +352,16 @@ int parse_int(const std::string& opt, const std::string& s) {
 const char* kUsage =
     "usage: make_water_jacket (--variant wide|medium|narrow | --width W) --out DIR\n"
     "         [--length L] [--bores K] [--passage WP] [--height H] [--wall S] [--fillet RF]\n"
-    "         [--hole-radius RH] [--radial-hole-radius RR] [--spacing DX]\n"
-    "         [--chord-error E] [--max-edge LMAX] [--triangles N]\n"
+    "         [--hole-radius RH] [--radial-hole-radius RR] [--spacing DX] [--chord-error E]\n"
+    "         [--max-edge LMAX] [--turn DEG] [--aspect A] [--grade G] [--triangles N]\n"
     "  wide: W = 5, medium: W = 2.5, narrow: W = 1. Defaults: L = 100, K = 3, WP = 0.8 W,\n"
     "  H = 0.4 L, S = 0.2 r_in, RF = 0.4 min(W, WP), RH = max(2 W, 3) (vertical slab holes),\n"
-    "  RR = min(RH, r_in / 2) (radial holes), DX = min(W, WP) / 5 (sampling step),\n"
-    "  E = 0.01 (remeshing chord error, fraction of W; raised until the mesh has at most\n"
-    "  N = 80000 triangles), LMAX = L / 30. r_in = (L - (K + 1) W) / 2K is the channel's\n"
-    "  inner radius. Writes DIR/input.stl, DIR/truth.json, DIR/README.md.\n";
+    "  RR = min(RH, r_in / 2) (radial holes), DX = min(W, WP) / 5 (sampling step).\n"
+    "  Remeshing: chord error E = 0.01 W (raised until the mesh has at most N = 80000\n"
+    "  triangles), edges at most LMAX = L / 30, the surface turning at most DEG = 20 degrees\n"
+    "  per edge, A = 6 (longest / shortest edge at a point), G = 0.4 (size gradation).\n"
+    "  r_in = (L - (K + 1) W) / 2K is the channel's inner radius.\n"
+    "  Writes DIR/input.stl, DIR/truth.json, DIR/README.md.\n";
 
 Params parse_args(const std::vector<std::string>& a, std::filesystem::path& out) {
   Params p;
@@ -423,8 +434,14 @@ Params parse_args(const std::vector<std::string>& a, std::filesystem::path& out)
     throw BadArgs("channels too wide for the length: inner radius (L - (K+1) W) / 2K = " +
                   std::to_string(r_in) + " must exceed 2 W");
   if (!(p.wall > 0 && p.wall < r_in)) throw BadArgs("--wall must be in (0, inner radius)");
-  if (!(p.fillet >= 0 && p.fillet < 0.5 * thin))
-    throw BadArgs("--fillet must be in [0, min(W, WP) / 2)");
+  if (!(p.fillet > 0 && p.fillet < 0.5 * thin))
+    throw BadArgs("--fillet must be in (0, min(W, WP) / 2)");
+  if (!(p.turn >= 5 && p.turn <= 35)) throw BadArgs("--turn must be in [5, 35] degrees");
+  if (!(p.aspect >= 1 && p.aspect <= 20)) throw BadArgs("--aspect must be in [1, 20]");
+  if (!(p.grade > 0 && p.grade <= 2)) throw BadArgs("--grade must be in (0, 2]");
+  if (!(p.chord_error > 0 && p.chord_error <= 0.2))
+    throw BadArgs("--chord-error must be in (0, 0.2] (a fraction of W)");
+  if (!(p.max_edge > 0)) throw BadArgs("--max-edge must be positive");
   p.radial_hole = v.count("--radial-hole-radius")
                       ? parse_number("--radial-hole-radius", v["--radial-hole-radius"])
                       : std::min(p.hole, 0.5 * r_in);

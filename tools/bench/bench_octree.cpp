@@ -3,7 +3,7 @@
 // fine h_min; plus 2:1 balance alone on an unbalanced tree refined around the surface.
 // Each run is a forked child so its peak RSS is its own.
 //   bench_octree [--case cases/wj-narrow/input.stl] [--case-h-min H]
-//                [--case-curvature-deg DEG] [--out report.json]
+//                [--case-curvature-deg DEG] [--torus-fine-deg DEG] [--out report.json]
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -116,13 +116,17 @@ json balance_only(const surface::TriangleMesh& mesh, int level) {
 
 int main(int argc, char** argv) {
   std::string case_path, out_path = "bench_octree.json";
-  double case_h_min = 0, case_curvature_deg = 22.5;
+  double case_h_min = 0, case_curvature_deg = 22.5, torus_fine_deg = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--case")
       case_path = argv[i + 1];
     else if (key == "--case-h-min")
       case_h_min = std::stod(argv[i + 1]);
+    else if (key == "--case-curvature-deg")
+      case_curvature_deg = std::stod(argv[i + 1]);
+    else if (key == "--torus-fine-deg")
+      torus_fine_deg = std::stod(argv[i + 1]);
     else if (key == "--out")
       out_path = argv[i + 1];
   }
@@ -132,6 +136,14 @@ int main(int argc, char** argv) {
   const auto torus = shapes::torus(3.0, 1.0, 1000, 500);
   pipeline::PipelineOptions defaults;
   report["torus_1m_default"] = in_child([&] { return build(torus, defaults); });
+  if (torus_fine_deg > 0) {
+    // A large tree driven by curvature alone: θ small, h_min well below θ r.
+    pipeline::PipelineOptions fine;
+    fine.octree.curvature_angle = torus_fine_deg * 3.14159265358979323846 / 180;
+    fine.octree.h_min = 0.002;
+    report["torus_fine_deg"] = torus_fine_deg;
+    report["torus_1m_fine"] = in_child([&] { return build(torus, fine); });
+  }
   report["balance_only_torus_level9"] = in_child([&] { return balance_only(torus, 9); });
   if (!case_path.empty()) {
     pipeline::PipelineOptions fine;
