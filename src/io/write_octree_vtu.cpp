@@ -18,7 +18,7 @@
 #include <cstdint>
 
 #include "core/error.hpp"
-#include "core/output_files.hpp"
+#include "io/write_vtk_xml.hpp"
 
 namespace octometric::io {
 namespace {
@@ -123,18 +123,8 @@ void write_octree_vtu(const std::filesystem::path& path, const octree::Frame& fr
     }
   }
 
-  const auto tmp = temporary_sibling(path);
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputData(grid);
-  writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();
-  if (writer->Write() != 1) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw Error(path.string() + ": cannot write VTK file");
-  }
-  commit_temporary(tmp, path);
+  detail::write_vtk_xml(*writer, grid, path);
 }
 
 }  // namespace octometric::io

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "core/output_files.hpp"
+#include "io/write_vtk_xml.hpp"
 
 namespace octometric::io {
 namespace {
@@ -102,18 +102,8 @@ void write_surface_vtp(const std::filesystem::path& path, const surface::Prepare
   poly->GetCellData()->AddArray(patch);
   poly->GetCellData()->AddArray(dihedral);
 
-  const auto tmp = temporary_sibling(path);
   vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputData(poly);
-  writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();
-  if (writer->Write() != 1) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw Error(path.string() + ": cannot write VTK file");
-  }
-  commit_temporary(tmp, path);
+  detail::write_vtk_xml(*writer, poly, path);
 }
 
 }  // namespace octometric::io

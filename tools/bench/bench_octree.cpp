@@ -17,6 +17,7 @@
 #include "core/log.hpp"
 #include "core/memory.hpp"
 #include "core/stopwatch.hpp"
+#include "in_child.hpp"
 #include "io/read_surface.hpp"
 #include "octree/build_octree.hpp"
 #include "pipeline/run_octree.hpp"
@@ -25,42 +26,9 @@
 
 using namespace octometric;
 using nlohmann::json;
+using octometric::bench::in_child;
 
 namespace {
-
-template <typename F>
-json in_child(F body) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    json r;
-    try {
-      r = body();
-    } catch (const std::exception& e) {
-      r["error"] = e.what();
-    }
-    r["peak_rss_mb"] = peak_rss_mb();
-    const std::string s = r.dump();
-    for (size_t off = 0; off < s.size();) {
-      const ssize_t n = write(fds[1], s.data() + off, s.size() - off);
-      if (n <= 0) break;
-      off += size_t(n);
-    }
-    close(fds[1]);
-    _exit(0);
-  }
-  close(fds[1]);
-  std::string s;
-  char buf[4096];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) s.append(buf, size_t(n));
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (s.empty()) throw std::runtime_error("benchmark child died");
-  return json::parse(s);
-}
 
 json build(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& options) {
   Summary summary;

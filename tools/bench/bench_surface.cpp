@@ -22,6 +22,7 @@
 #include "core/memory.hpp"
 #include "core/stopwatch.hpp"
 #include "curvature/estimate_curvatures.hpp"
+#include "in_child.hpp"
 #include "shapes/shapes.hpp"
 #include "surface/clean.hpp"
 #include "surface/read_stl.hpp"
@@ -29,40 +30,9 @@
 
 using namespace octometric;
 using nlohmann::json;
+using octometric::bench::in_child;
 
 namespace {
-
-// Runs `body` in a child process; returns the JSON it produced plus its peak RSS.
-template <typename F>
-json in_child(F body) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    json r = body();
-    r["peak_rss_mb"] = peak_rss_mb();
-    const std::string s = r.dump();
-    ssize_t off = 0;
-    while (off < ssize_t(s.size())) {
-      const ssize_t n = write(fds[1], s.data() + off, s.size() - size_t(off));
-      if (n <= 0) break;
-      off += n;
-    }
-    close(fds[1]);
-    _exit(0);
-  }
-  close(fds[1]);
-  std::string s;
-  char buf[4096];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) s.append(buf, size_t(n));
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || s.empty())
-    throw std::runtime_error("benchmark child failed");
-  return json::parse(s);
-}
 
 json run_octometric(const std::filesystem::path& stl) {
   json r;
