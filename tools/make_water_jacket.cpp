@@ -1235,14 +1235,25 @@ int run(const Params& p, const std::filesystem::path& out, const std::string& co
     if (m.num_triangles() <= p.triangles) break;
     if (round == 3) throw CheckFailed("cannot reach --triangles " + std::to_string(p.triangles));
     eps *= 1.15 * double(m.num_triangles()) / p.triangles;  // count ~ 1 / eps on curved parts
+    if (eps > 0.05 * p.width)
+      throw CheckFailed("more than --triangles " + std::to_string(p.triangles) +
+                        " needed for a chord error of 5% of the width");
   }
 
-  // Write, read back, check what the file holds. On failure the files are removed.
-  octometric::OutputDirectory dir(out);
-  dir.create();
-  const std::filesystem::path stl = dir.file("input.stl");
-  surface::write_stl_binary(stl, m);
-  const surface::TriangleMesh back = surface::weld_vertices(surface::read_stl(stl), 0.0).mesh;
+  // Write beside the target, read back, check what the file holds; DIR is left untouched
+  // unless every check passes.
+  std::filesystem::create_directories(out);
+  const std::filesystem::path stl = out / "input.stl";
+  const std::filesystem::path tmp = octometric::temporary_sibling(stl);
+  struct RemoveTmp {
+    std::filesystem::path path;
+    ~RemoveTmp() {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+    }
+  } remove_tmp{tmp};
+  surface::write_stl_binary(tmp, m);
+  const surface::TriangleMesh back = surface::weld_vertices(surface::read_stl(tmp), 0.0).mesh;
   if (back.num_vertices() != m.num_vertices())
     throw CheckFailed("STL round trip merged vertices: " + std::to_string(m.num_vertices()) +
                       " -> " + std::to_string(back.num_vertices()));
@@ -1262,7 +1273,7 @@ int run(const Params& p, const std::filesystem::path& out, const std::string& co
                           ray_distance(back, pr.point, -pr.normal));
     worst_width = std::max(worst_width, std::abs(mesh_widths.back() - pr.width) / pr.width);
   }
-  const auto bytes = std::filesystem::file_size(stl);
+  const auto bytes = std::filesystem::file_size(tmp);
   if (err > 0.02 * p.width)
     throw CheckFailed("max |sdf| at vertices " + fmt(err) + " exceeds 2% of the width");
   if (flipped) throw CheckFailed(std::to_string(flipped) + " triangles face against the sdf");
@@ -1332,8 +1343,6 @@ int run(const Params& p, const std::filesystem::path& out, const std::string& co
                       {"mesh_width", mesh_widths[i]}});
   }
   tj["probes"] = probes;
-  octometric::write_file_atomically(
-      dir.file("truth.json"), [&](std::ostream& os) { os << compact_json(tj.dump(2)) << "\n"; });
 
   // README.md
   const std::string name = p.variant.empty() ? out.filename().string() : "wj-" + p.variant;
@@ -1378,8 +1387,11 @@ int run(const Params& p, const std::filesystem::path& out, const std::string& co
      << " slab holes + 2 radial holes). Max |sdf| at the vertices " << fmt(err) << " ("
      << fmt(100 * err / p.width) << "% of w), at edge midpoints and centroids " << fmt(err_between)
      << " (" << fmt(100 * err_between / p.width)
-     << "% of w; the largest are on the fillets). Smallest angle " << fmt(q.min_angle_deg)
-     << " degrees.\n\n"
+     << "% of w; the largest are on the fillets). The triangles are stretched along the "
+        "fillets and the bores' axes (up to "
+     << fmt(p.aspect) << ":1 by design): smallest angle " << fmt(q.min_angle_deg)
+     << " degrees. Neighbouring triangles turn by at most " << fmt(dihedral)
+     << " degrees, so the smooth surface shows no sharp feature at feature-angle 40.\n\n"
      << "## Probes (truth.json)\n\n"
      << "Points on channel mid-surfaces where the local thickness is known exactly: the ball "
         "of diameter `width` centred there touches the wall on both sides along `normal`, and "
@@ -1393,9 +1405,10 @@ int run(const Params& p, const std::filesystem::path& out, const std::string& co
        << coord(pr.normal.y()) << ", " << coord(pr.normal.z()) << ") | " << fmt(mesh_widths[i])
        << " |\n";
   }
-  octometric::write_file_atomically(dir.file("README.md"),
-                                    [&](std::ostream& os) { os << md.str(); });
-  dir.commit();
+  octometric::commit_temporary(tmp, stl);
+  octometric::write_file_atomically(
+      out / "truth.json", [&](std::ostream& os) { os << compact_json(tj.dump(2)) << "\n"; });
+  octometric::write_file_atomically(out / "README.md", [&](std::ostream& os) { os << md.str(); });
   std::cout << "wrote " << stl.string() << ", truth.json, README.md (" << jk.probes.size()
             << " probes)\n";
   return 0;
