@@ -1,12 +1,19 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the main job on a shipped case:
-#   tools/run-example.sh [CASE]      (default: torus; output in out/CASE/)
+#   tools/run-example.sh [CASE]      (default: wj-medium; output in out/CASE/)
+# The command (surface, octree, ...) is the one the case's expected.json names.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-case_name="${1:-torus}"
-"$root/tools/build.sh"
+case_name="${1:-wj-medium}"
 case_dir="$root/cases/$case_name"
-"$root/build/apps/octometric/octometric" surface "$case_dir/input.stl" \
+if [ ! -f "$case_dir/expected.json" ]; then
+  echo "run-example: no case '$case_name' in $root/cases" >&2
+  exit 2
+fi
+"$root/tools/build.sh"
+command=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["command"])' \
+  "$case_dir/expected.json")
+"$root/build/apps/octometric/octometric" "$command" "$case_dir/input.stl" \
   --config "$case_dir/case.ini" --out "$root/out/$case_name"
-echo "wrote $root/out/$case_name/surface.vtp and summary.json:"
+echo "wrote $(ls "$root/out/$case_name" | tr '\n' ' ')in $root/out/$case_name; summary:"
 cat "$root/out/$case_name/summary.json"
