@@ -207,46 +207,23 @@ Box3 TriangleBVH::bounds() const {
   return nodes_.empty() ? Box3() : nodes_[0].box;
 }
 
-std::vector<Index> TriangleBVH::triangles_overlapping(const Box3& box) const {
-  std::vector<Index> out;
-  if (nodes_.empty() || box.empty()) return out;
-  std::array<Index, kStackSize> stack;
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& n = nodes_[stack[--top]];
-    if (!boxes_overlap(n.box, box)) continue;
-    if (n.count > 0) {
-      for (Index k = n.first; k < n.first + n.count; ++k) {
-        const Index f = order_[k];
-        if (triangle_box_overlap(mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2),
-                                 box))
-          out.push_back(f);
-      }
-    } else {
-      stack[top++] = n.first + 1;
-      stack[top++] = n.first;
-    }
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
+namespace {
 
-bool TriangleBVH::any_triangle_overlaps(const Box3& box) const {
-  if (nodes_.empty() || box.empty()) return false;
+// Visits, depth-first, every triangle of a leaf whose node box overlaps `box`, calling
+// visit(f); stops early when visit returns true. Returns whether it stopped early.
+template <typename Visit>
+bool walk_overlapping(const std::vector<TriangleBVH::Node>& nodes, const std::vector<Index>& order,
+                      const Box3& box, Visit&& visit) {
+  if (nodes.empty() || box.empty()) return false;
   std::array<Index, kStackSize> stack;
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
-    const Node& n = nodes_[stack[--top]];
+    const TriangleBVH::Node& n = nodes[stack[--top]];
     if (!boxes_overlap(n.box, box)) continue;
     if (n.count > 0) {
-      for (Index k = n.first; k < n.first + n.count; ++k) {
-        const Index f = order_[k];
-        if (triangle_box_overlap(mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2),
-                                 box))
-          return true;
-      }
+      for (Index k = n.first; k < n.first + n.count; ++k)
+        if (visit(order[k])) return true;
     } else {
       stack[top++] = n.first + 1;
       stack[top++] = n.first;
@@ -255,27 +232,33 @@ bool TriangleBVH::any_triangle_overlaps(const Box3& box) const {
   return false;
 }
 
+}  // namespace
+
+std::vector<Index> TriangleBVH::triangles_overlapping(const Box3& box) const {
+  std::vector<Index> out;
+  walk_overlapping(nodes_, order_, box, [&](Index f) {
+    if (triangle_box_overlap(mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2), box))
+      out.push_back(f);
+    return false;
+  });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool TriangleBVH::any_triangle_overlaps(const Box3& box) const {
+  return walk_overlapping(nodes_, order_, box, [&](Index f) {
+    return triangle_box_overlap(mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2), box);
+  });
+}
+
 std::vector<Index> TriangleBVH::triangles_with_bounds_overlapping(const Box3& box) const {
   std::vector<Index> out;
-  if (nodes_.empty() || box.empty()) return out;
-  std::array<Index, kStackSize> stack;
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& n = nodes_[stack[--top]];
-    if (!boxes_overlap(n.box, box)) continue;
-    if (n.count > 0) {
-      for (Index k = n.first; k < n.first + n.count; ++k) {
-        const Index f = order_[k];
-        Box3 tb;
-        for (int c = 0; c < 3; ++c) tb.extend(mesh_->corner(f, c));
-        if (boxes_overlap(tb, box)) out.push_back(f);
-      }
-    } else {
-      stack[top++] = n.first + 1;
-      stack[top++] = n.first;
-    }
-  }
+  walk_overlapping(nodes_, order_, box, [&](Index f) {
+    Box3 tb;
+    for (int c = 0; c < 3; ++c) tb.extend(mesh_->corner(f, c));
+    if (boxes_overlap(tb, box)) out.push_back(f);
+    return false;
+  });
   std::sort(out.begin(), out.end());
   return out;
 }

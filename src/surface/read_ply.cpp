@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "surface/byte_order.hpp"
@@ -63,48 +64,38 @@ bool is_integer(Scalar t) {
   return t != Scalar::float32 && t != Scalar::float64;
 }
 
-double load_real(const char* p, Scalar t, bool big) {
+// One scalar of PLY type t at p, converted to R. Integer R takes integer types only
+// (checked in the header); a float type then reads as 0 rather than converting.
+template <typename R>
+R load_as(const char* p, Scalar t, bool big) {
+  if constexpr (std::is_integral_v<R>)
+    if (!is_integer(t)) return R(0);
   switch (t) {
     case Scalar::int8:
-      return detail::load<std::int8_t>(p, big);
+      return R(detail::load<std::int8_t>(p, big));
     case Scalar::uint8:
-      return detail::load<std::uint8_t>(p, big);
+      return R(detail::load<std::uint8_t>(p, big));
     case Scalar::int16:
-      return detail::load<std::int16_t>(p, big);
+      return R(detail::load<std::int16_t>(p, big));
     case Scalar::uint16:
-      return detail::load<std::uint16_t>(p, big);
+      return R(detail::load<std::uint16_t>(p, big));
     case Scalar::int32:
-      return detail::load<std::int32_t>(p, big);
+      return R(detail::load<std::int32_t>(p, big));
     case Scalar::uint32:
-      return detail::load<std::uint32_t>(p, big);
+      return R(detail::load<std::uint32_t>(p, big));
     case Scalar::float32:
-      return detail::load<float>(p, big);
+      return R(detail::load<float>(p, big));
     case Scalar::float64:
-      return detail::load<double>(p, big);
+      return R(detail::load<double>(p, big));
   }
-  return 0;
+  return R(0);
 }
 
-// Only for integer types (checked in the header).
+double load_real(const char* p, Scalar t, bool big) {
+  return load_as<double>(p, t, big);
+}
 std::int64_t load_integer(const char* p, Scalar t, bool big) {
-  switch (t) {
-    case Scalar::int8:
-      return detail::load<std::int8_t>(p, big);
-    case Scalar::uint8:
-      return detail::load<std::uint8_t>(p, big);
-    case Scalar::int16:
-      return detail::load<std::int16_t>(p, big);
-    case Scalar::uint16:
-      return detail::load<std::uint16_t>(p, big);
-    case Scalar::int32:
-      return detail::load<std::int32_t>(p, big);
-    case Scalar::uint32:
-      return detail::load<std::uint32_t>(p, big);
-    case Scalar::float32:
-    case Scalar::float64:
-      break;
-  }
-  return 0;
+  return load_as<std::int64_t>(p, t, big);
 }
 
 enum class Format { ascii, binary_little_endian, binary_big_endian };
