@@ -3,36 +3,11 @@
 #include <utility>
 
 #include "core/assert.hpp"
+#include "core/disjoint_sets.hpp"
 #include "octree/build_steps.hpp"
 
 namespace octometric::octree::detail {
 namespace {
-
-// Union–find over leaf ids with path halving; the root of a set is its smallest id, so
-// the partition and the roots are the same whatever order the unions come in.
-class DisjointSets {
- public:
-  explicit DisjointSets(Index n) : parent_(size_t(n)) {
-    for (Index i = 0; i < n; ++i) parent_[size_t(i)] = i;
-  }
-  Index find(Index i) {
-    while (parent_[size_t(i)] != i) {
-      parent_[size_t(i)] = parent_[size_t(parent_[size_t(i)])];
-      i = parent_[size_t(i)];
-    }
-    return i;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (b < a) std::swap(a, b);
-    parent_[size_t(b)] = a;
-  }
-
- private:
-  std::vector<Index> parent_;
-};
 
 bool touches_root_faces(const Octant& o) {
   const std::uint32_t end = kRootLength - o.length();
@@ -88,14 +63,14 @@ std::vector<CellClass> classify_leaves(const LinearOctree& tree, const Frame& fr
   std::vector<Index> open;
   for (Index i = 0; i < n; ++i)
     if (!boundary[size_t(i)]) open.push_back(i);
-  DisjointSets sets(n);
+  std::vector<Index> sets = singleton_sets(n);
   constexpr size_t kSlice = size_t(1) << 16;  // bounds the memory of the neighbour lists
   for (size_t s = 0; s < open.size(); s += kSlice) {
     const std::span<const Index> slice(open.data() + s, std::min(kSlice, open.size() - s));
     const Adjacency adj = leaf_neighbours(tree, slice, Connectivity::face);
     for (size_t k = 0; k < slice.size(); ++k)
       for (const Index j : adj.of(k))
-        if (j > slice[k] && !boundary[size_t(j)]) sets.unite(slice[k], j);
+        if (j > slice[k] && !boundary[size_t(j)]) unite_sets(sets, slice[k], j);
   }
 
   // Components numbered in the order of their first leaf. A set's root is its smallest
@@ -108,7 +83,7 @@ std::vector<CellClass> classify_leaves(const LinearOctree& tree, const Frame& fr
   std::vector<Index> component(size_t(n), -1);
   std::vector<Component> components;
   for (const Index i : open) {
-    const Index r = sets.find(i);
+    const Index r = find_root(sets, i);
     if (component[size_t(r)] < 0) {
       component[size_t(r)] = Index(components.size());
       components.emplace_back();

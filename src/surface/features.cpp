@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/assert.hpp"
+#include "core/disjoint_sets.hpp"
 #include "surface/topology.hpp"
 
 namespace octometric::surface {
@@ -16,23 +17,6 @@ namespace {
 std::uint64_t edge_key(Index a, Index b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
-}
-
-Index find_root(std::vector<Index>& parent, Index x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
-
-bool unite(std::vector<Index>& parent, Index a, Index b) {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
-  if (a == b) return false;
-  if (a < b) std::swap(a, b);
-  parent[a] = b;
-  return true;
 }
 
 }  // namespace
@@ -99,7 +83,7 @@ Index count_feature_curves(const TriangleMesh& mesh, const FeatureEdges& feature
       if (degree[v] != 2) continue;
       if (first[v] < 0)
         first[v] = e;
-      else if (unite(parent, first[v], e))
+      else if (unite_sets(parent, first[v], e))
         --curves;
     }
   return curves;
@@ -127,7 +111,7 @@ Patches segment_patches(const TriangleMesh& mesh, const FeatureEdges& features) 
   for (Index f = 0; f < nF; ++f) parent[f] = f;
   for (Index h = 0; h < 3 * nF; ++h) {
     const Index m = me.mate[h];
-    if (m > h && crossable[me.halfedge2edge[h]]) unite(parent, h / 3, m / 3);
+    if (m > h && crossable[me.halfedge2edge[h]]) unite_sets(parent, h / 3, m / 3);
   }
   Patches p;
   p.tri2patch.resize(static_cast<size_t>(nF));

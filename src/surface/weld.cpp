@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/assert.hpp"
+#include "core/disjoint_sets.hpp"
 
 namespace octometric::surface {
 namespace {
@@ -86,23 +87,6 @@ class IdTable {
   size_t mask_ = 0;
   size_t size_ = 0;
 };
-
-// Union-find whose root is the lowest index of its class.
-Index find_root(std::vector<Index>& parent, Index x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
-
-void unite(std::vector<Index>& parent, Index a, Index b) {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
-  if (a == b) return;
-  if (a < b) std::swap(a, b);
-  parent[a] = b;
-}
 
 std::uint64_t bits(double x) {
   x += 0.0;  // -0.0 and +0.0 weld
@@ -217,7 +201,7 @@ WeldResult weld_vertices(const TriangleMesh& mesh, double tolerance) {
     for (const CellEntry& cell : cells)
       for (Index a = cell.head; a >= 0; a = next[a])
         for (Index b = next[a]; b >= 0; b = next[b])
-          if (close(a, b)) unite(parent, a, b);
+          if (close(a, b)) unite_sets(parent, a, b);
     // Neighbour cells each point must look into, then the look-ups (prefetched).
     struct Query {
       Cell key;
@@ -250,7 +234,7 @@ WeldResult weld_vertices(const TriangleMesh& mesh, double tolerance) {
       const Index c = table.find(q.hash, [&](Index j) { return cells[j].key == q.key; });
       if (c < 0) continue;
       for (Index b = cells[c].head; b >= 0; b = next[b])
-        if (close(q.v, b)) unite(parent, q.v, b);
+        if (close(q.v, b)) unite_sets(parent, q.v, b);
     }
   }
 
