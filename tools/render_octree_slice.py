@@ -13,6 +13,8 @@ import sys
 
 import vtk
 
+from vtk_png import save_png
+
 
 def main():
     ap = argparse.ArgumentParser()
@@ -99,14 +101,7 @@ def main():
     cam.SetViewUp(*((0, 0, 1) if axis != 2 else (0, 1, 0)))
     ren.ResetCamera()
     cam.Zoom(args.zoom)
-    win.Render()
-    grab = vtk.vtkWindowToImageFilter()
-    grab.SetInput(win)
-    grab.Update()
-    writer = vtk.vtkPNGWriter()
-    writer.SetFileName(args.png)
-    writer.SetInputConnection(grab.GetOutputPort())
-    writer.Write()
+    save_png(win, args.png)
 
 
 if __name__ == "__main__":

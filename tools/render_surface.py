@@ -13,6 +13,8 @@ import sys
 
 import vtk
 
+from vtk_png import save_png
+
 
 def main():
     ap = argparse.ArgumentParser()
@@ -104,14 +106,7 @@ def main():
     cam.SetViewUp(0, 0, 1) if args.view != "z" else cam.SetViewUp(0, 1, 0)
     ren.ResetCamera()
     cam.Zoom(1.2)
-    win.Render()
-    grab = vtk.vtkWindowToImageFilter()
-    grab.SetInput(win)
-    grab.Update()
-    writer = vtk.vtkPNGWriter()
-    writer.SetFileName(args.png)
-    writer.SetInputConnection(grab.GetOutputPort())
-    writer.Write()
+    save_png(win, args.png)
 
 
 if __name__ == "__main__":
