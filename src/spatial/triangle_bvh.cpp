@@ -297,8 +297,8 @@ MeshPoint TriangleBVH::closest_point(const Vec3& p) const {
         const Index f = order_[k];
         const ClosestPoint cp = closest_point_on_triangle(p, mesh_->corner(f, 0),
                                                           mesh_->corner(f, 1), mesh_->corner(f, 2));
-        if (cp.squared_distance < best_d2 ||
-            (cp.squared_distance == best_d2 && f < best.triangle)) {
+        if (cp.squared_distance < best_d2 || (cp.squared_distance == best_d2 &&
+                                              closer_tie(cp.point, f, best.point, best.triangle))) {
           best_d2 = cp.squared_distance;
           best.triangle = f;
           best.point = cp.point;

@@ -4,9 +4,11 @@
 // triangle id; leaves of 4..8 triangles in ascending id). Build O(F log F); queries are
 // const and thread-safe (no shared scratch state).
 //  - triangles_overlapping(box): exact triangle–box overlap (SAT), not only bounds;
-//  - closest_point(p): nearest triangle, distance, barycentric coordinates; ties broken
-//    by the lowest triangle id so results do not depend on build order — the result is
-//    identical to a brute-force loop over closest_point_on_triangle;
+//  - closest_point(p): nearest triangle, distance, barycentric coordinates; the
+//    lexicographic minimum of (squared distance, closest point x, y, z, triangle id), so
+//    the point found does not depend on build or triangle order even where several
+//    walls are equally close (points on a medial surface) — the result is identical to a
+//    brute-force loop over closest_point_on_triangle;
 //  - winding_number(p) / is_inside(p): generalized winding number (Jacobson et al.
 //    2013) evaluated hierarchically (Barill et al. 2018: far clusters by their Taylor
 //    expansion to order 2, near ones exactly), so it is ~integer on closed meshes and
@@ -21,6 +23,14 @@
 #include "surface/triangle_mesh.hpp"
 
 namespace octometric::spatial {
+
+/// The tie-break of closest_point among equally distant candidates: the smaller point
+/// (x, then y, then z), then the lower triangle id.
+inline bool closer_tie(const Vec3& p, Index f, const Vec3& best_p, Index best_f) {
+  for (int k = 0; k < 3; ++k)
+    if (p[k] != best_p[k]) return p[k] < best_p[k];
+  return f < best_f;
+}
 
 struct MeshPoint {
   Index triangle = -1;  ///< -1 when the mesh is empty

@@ -87,15 +87,25 @@ surface::TriangleMesh random_soup(Random& rng, Index n) {
 struct BruteForce {
   Index triangle = -1;
   double squared_distance = std::numeric_limits<double>::infinity();
+  Vec3 point = Vec3::Zero();
 };
 
-// The contract: lexicographic minimum of (squared distance, triangle id).
+// The contract: lexicographic minimum of (squared distance, point x, y, z, triangle id).
 BruteForce brute_force_closest(const surface::TriangleMesh& m, const Vec3& p) {
   BruteForce best;
   for (Index f = 0; f < m.num_triangles(); ++f) {
-    const double d2 = closest_point_on_triangle(p, m.corner(f, 0), m.corner(f, 1), m.corner(f, 2))
-                          .squared_distance;
-    if (d2 < best.squared_distance) best = {f, d2};  // ascending f: ties keep the lowest id
+    const auto cp = closest_point_on_triangle(p, m.corner(f, 0), m.corner(f, 1), m.corner(f, 2));
+    const double d2 = cp.squared_distance;
+    bool better = d2 < best.squared_distance;
+    if (d2 == best.squared_distance) {
+      for (int k = 0; k < 3 && !better; ++k) {
+        if (cp.point[k] != best.point[k]) {
+          better = cp.point[k] < best.point[k];
+          break;
+        }
+      }
+    }  // equal points: ascending f keeps the lowest id
+    if (better) best = {f, d2, cp.point};
   }
   return best;
 }
@@ -241,7 +251,7 @@ TEST_CASE("closest_point_on_triangle: degenerate triangles and slivers") {
   }
 }
 
-TEST_CASE("TriangleBVH::closest_point equals brute force, lowest id on ties") {
+TEST_CASE("TriangleBVH::closest_point equals brute force, smallest point then lowest id on ties") {
   Random rng(31);
   const auto torus = shapes::torus(3, 1, 48, 24);
   const auto sphere = shapes::icosphere(1.0, 3, Vec3(0.1, -0.2, 0.3));

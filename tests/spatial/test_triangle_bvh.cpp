@@ -248,7 +248,8 @@ TEST_CASE("TriangleBVH: deterministic build, independent of triangle order") {
         spatial::closest_point_on_triangle(p, m.corner(old, 0), m.corner(old, 1), m.corner(old, 2))
             .squared_distance;
     REQUIRE(std::sqrt(d2) == pa.distance);
-    if (old == pa.triangle) REQUIRE(pa.point == pc.point);
+    // The point itself is the same whatever the order, ties included.
+    REQUIRE(pa.point == pc.point);
   }
 }
 
