@@ -26,6 +26,10 @@ const char* const kUsage =
     "  octree     the surface stage, then the digital-topology octree: curvature\n"
     "             refinement, 2:1 balance, classification, separation criterion.\n"
     "             Writes DIR/surface.vtp, DIR/octree.vtu and DIR/summary.json.\n"
+    "  skeleton   the octree stage, then the chessboard distance transform, the medial-\n"
+    "             axis skeleton with separation-angle pruning, and the thickness field.\n"
+    "             Writes DIR/surface.vtp, DIR/octree.vtu (with delta, thickness and\n"
+    "             skeleton flags), DIR/skeleton.vtu and DIR/summary.json.\n"
     "\n"
     "Run `octometric <command> --help` for the options of a command.\n"
     "\n"
@@ -68,8 +72,26 @@ po::options_description stage_options(pipeline::PipelineOptions& o) {
       "leaf budget (0: from the machine's memory); exceeding it stops with exit code 4")(
       "octree.padding", po::value(&o.octree.padding)->default_value(o.octree.padding),
       "root cube padding on each side, fraction of the largest extent");
+  po::options_description skeleton("skeleton stage");
+  skeleton.add_options()(
+      "skeleton.prune-angle",
+      po::value<double>()
+          ->default_value(o.skeleton.prune_angle * 180 / std::numbers::pi)
+          ->notifier([&o](double deg) { o.skeleton.prune_angle = deg * std::numbers::pi / 180; }),
+      "skeleton cells whose separation angle is below this are pruned, degrees")(
+      "skeleton.thickness-from",
+      po::value<std::string>()
+          ->default_value(skeleton::to_string(o.skeleton.thickness_from))
+          ->notifier([&o](const std::string& t) {
+            o.skeleton.thickness_from = skeleton::parse_thickness_from(t);
+          }),
+      "thickness at skeleton cells: chessboard (2δ), centre (2 × distance from the cell "
+      "centre) or euclidean (medial-ball estimate from the corners)")(
+      "skeleton.solver-tolerance",
+      po::value(&o.skeleton.solver_tolerance)->default_value(o.skeleton.solver_tolerance),
+      "relative residual to which the thickness system is solved");
   po::options_description all;
-  all.add(surface).add(curvature).add(octree);
+  all.add(surface).add(curvature).add(octree).add(skeleton);
   return all;
 }
 
@@ -94,7 +116,7 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
     return inv;
   }
   inv.command = args[0];
-  if (inv.command != "surface" && inv.command != "octree")
+  if (inv.command != "surface" && inv.command != "octree" && inv.command != "skeleton")
     throw BadOption("unknown command '" + inv.command + "' (run `octometric --help`)");
   args.erase(args.begin());
 

@@ -11,7 +11,7 @@
 namespace octometric::app {
 
 struct Invocation {
-  std::string command;  ///< "surface", "octree", or empty for top-level --help / --version
+  std::string command;  ///< "surface", "octree", "skeleton", or empty for top-level --help / --version
   std::filesystem::path input;
   std::filesystem::path out_dir;
   pipeline::PipelineOptions options;

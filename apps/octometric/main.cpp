@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "pipeline/run_octree.hpp"
+#include "pipeline/run_skeleton.hpp"
 #include "pipeline/run_surface.hpp"
 
 namespace {
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
       pipeline::run_surface_command(inv.input, inv.out_dir, inv.options);
     else if (inv.command == "octree")
       pipeline::run_octree_command(inv.input, inv.out_dir, inv.options);
+    else if (inv.command == "skeleton")
+      pipeline::run_skeleton_command(inv.input, inv.out_dir, inv.options);
     return 0;
   } catch (const BadOption& e) {
     return fail(ExitCode::bad_option, e.what());

@@ -35,11 +35,16 @@ struct CornerKey {
 
 void write_octree_vtu(const std::filesystem::path& path, const octree::Frame& frame,
                       const octree::LinearOctree& tree, const std::vector<CellField>& fields) {
-  const auto& leaves = tree.leaves();
+  write_cells_vtu(path, frame, tree.leaves(), fields);
+}
+
+void write_cells_vtu(const std::filesystem::path& path, const octree::Frame& frame,
+                     const std::vector<octree::Octant>& leaves,
+                     const std::vector<CellField>& fields) {
   const size_t n = leaves.size();
   for (const auto& f : fields)
     if (f.values.size() != n * size_t(f.components))
-      throw InternalError("write_octree_vtu: field '" + f.name + "' has " +
+      throw InternalError("write_cells_vtu: field '" + f.name + "' has " +
                           std::to_string(f.values.size()) + " values for " + std::to_string(n) +
                           " leaves");
 

@@ -23,4 +23,10 @@ struct CellField {
 void write_octree_vtu(const std::filesystem::path& path, const octree::Frame& frame,
                       const octree::LinearOctree& tree, const std::vector<CellField>& fields);
 
+/// The same for any set of cells (a subset of the leaves: the skeleton cells, say); the
+/// fields are per cell of `cells`.
+void write_cells_vtu(const std::filesystem::path& path, const octree::Frame& frame,
+                     const std::vector<octree::Octant>& cells,
+                     const std::vector<CellField>& fields);
+
 }  // namespace octometric::io

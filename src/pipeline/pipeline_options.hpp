@@ -3,6 +3,7 @@
 // `<stage>.<field-with-dashes>` (see apps/octometric/options.cpp).
 #include "curvature/estimate_curvatures.hpp"
 #include "octree/options.hpp"
+#include "skeleton/options.hpp"
 #include "surface/options.hpp"
 
 namespace octometric::pipeline {
@@ -11,12 +12,14 @@ struct PipelineOptions {
   surface::Options surface;
   curvature::Options curvature;
   octree::Options octree;
+  skeleton::Options skeleton;
   int threads = 0;  ///< 0: OpenMP default
 
   void validate() const {
     surface.validate();
     curvature.validate();
     octree.validate();
+    skeleton.validate();
   }
 };
 

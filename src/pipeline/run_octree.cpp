@@ -1,14 +1,10 @@
 #include "pipeline/run_octree.hpp"
 
-#include <omp.h>
-
 #include <cstdio>
 
 #include "core/log.hpp"
-#include "core/memory.hpp"
 #include "core/output_files.hpp"
 #include "core/stopwatch.hpp"
-#include "io/read_surface.hpp"
 #include "io/write_octree_vtu.hpp"
 #include "io/write_surface_vtp.hpp"
 
@@ -82,30 +78,17 @@ std::vector<io::CellField> octree_fields(const octree::Octree& t) {
 
 void run_octree_command(const std::filesystem::path& input, const std::filesystem::path& out_dir,
                         const PipelineOptions& options) {
-  options.validate();
-  if (options.threads > 0) omp_set_num_threads(options.threads);
   Summary summary;
-  Stopwatch total, watch;
-  const surface::TriangleMesh mesh = io::read_surface(input);
-  summary.set("timing.read_s", watch.seconds());
-  watch.restart();
-  const SurfaceStage surface = run_surface_stage(mesh, options, input.string(), summary);
-  summary.set("timing.surface_s", watch.seconds());
+  Stopwatch total;
+  const SurfaceStage surface = read_and_run_surface(input, options, summary);
   const OctreeStage octree = run_octree_stage(surface, options, summary);
-
   OutputDirectory out(out_dir);
   out.create();
-  watch.restart();
+  Stopwatch watch;
   io::write_surface_vtp(out.file("surface.vtp"), surface.surface, surface.split, surface.curvature);
   io::write_octree_vtu(out.file("octree.vtu"), octree.octree.frame, octree.octree.tree,
                        octree_fields(octree.octree));
-  summary.set("input", input.string());
-  summary.set("threads", omp_get_max_threads());
-  summary.set("timing.write_s", watch.seconds());
-  summary.set("timing.total_s", total.seconds());
-  summary.set("memory.peak_rss_mb", peak_rss_mb());
-  summary.write(out.file("summary.json"));
-  out.commit();
+  finish_command(out, summary, input, total, watch);
 }
 
 }  // namespace octometric::pipeline

@@ -92,31 +92,43 @@ SurfaceStage run_surface_stage(const surface::TriangleMesh& input, const Pipelin
   return stage;
 }
 
-void run_surface_command(const std::filesystem::path& input, const std::filesystem::path& out_dir,
-                         const PipelineOptions& options) {
+SurfaceStage read_and_run_surface(const std::filesystem::path& input,
+                                  const PipelineOptions& options, Summary& summary) {
   options.validate();
   if (options.threads > 0) omp_set_num_threads(options.threads);
-  Summary summary;
-  Stopwatch total;
   Stopwatch watch;
   const surface::TriangleMesh mesh = io::read_surface(input);
   const double read_s = watch.seconds();
+  summary.set("timing.read_s", read_s);
   log_line("read", input.string() + ": " + std::to_string(mesh.num_triangles()) + " triangles in " +
                        std::to_string(read_s) + " s");
-  SurfaceStage stage = run_surface_stage(mesh, options, input.string(), summary);
-
-  OutputDirectory out(out_dir);
-  out.create();
   watch.restart();
-  io::write_surface_vtp(out.file("surface.vtp"), stage.surface, stage.split, stage.curvature);
+  SurfaceStage stage = run_surface_stage(mesh, options, input.string(), summary);
+  summary.set("timing.surface_s", watch.seconds());
+  return stage;
+}
+
+void finish_command(OutputDirectory& out, Summary& summary, const std::filesystem::path& input,
+                    const Stopwatch& total, const Stopwatch& since_write) {
   summary.set("input", input.string());
   summary.set("threads", omp_get_max_threads());
-  summary.set("timing.read_s", read_s);
-  summary.set("timing.write_s", watch.seconds());
-  summary.set("timing.surface_s", total.seconds());
+  summary.set("timing.write_s", since_write.seconds());
+  summary.set("timing.total_s", total.seconds());
   summary.set("memory.peak_rss_mb", peak_rss_mb());
   summary.write(out.file("summary.json"));
   out.commit();
+}
+
+void run_surface_command(const std::filesystem::path& input, const std::filesystem::path& out_dir,
+                         const PipelineOptions& options) {
+  Summary summary;
+  Stopwatch total;
+  const SurfaceStage stage = read_and_run_surface(input, options, summary);
+  OutputDirectory out(out_dir);
+  out.create();
+  Stopwatch watch;
+  io::write_surface_vtp(out.file("surface.vtp"), stage.surface, stage.split, stage.curvature);
+  finish_command(out, summary, input, total, watch);
 }
 
 }  // namespace octometric::pipeline

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include "core/output_files.hpp"
+#include "core/stopwatch.hpp"
 #include "core/summary.hpp"
 #include "curvature/vertex_curvature.hpp"
 #include "pipeline/pipeline_options.hpp"
@@ -20,6 +22,17 @@ struct SurfaceStage {
 
 SurfaceStage run_surface_stage(const surface::TriangleMesh& input, const PipelineOptions& options,
                                const std::string& source, Summary& summary);
+
+/// The start of every command: validates the options, sets the thread count, reads
+/// INPUT and runs the surface stage (records timing.read_s and timing.surface_s).
+SurfaceStage read_and_run_surface(const std::filesystem::path& input,
+                                  const PipelineOptions& options, Summary& summary);
+
+/// The end of every command, once its files are written into `out`: records input,
+/// threads, timing.write_s (the time on `since_write`), timing.total_s and
+/// memory.peak_rss_mb, writes DIR/summary.json and commits the directory.
+void finish_command(OutputDirectory& out, Summary& summary, const std::filesystem::path& input,
+                    const Stopwatch& total, const Stopwatch& since_write);
 
 /// `octometric surface INPUT --out DIR`: reads INPUT, runs the stage, writes
 /// DIR/surface.vtp and DIR/summary.json. Nothing is left in DIR if it fails.

@@ -1,6 +1,7 @@
 // The water-jacket cases (cases/wj-*): every channel is resolved — the leaf at each
-// probe point on a channel's mid-surface (truth.json) is interior — and almost every
-// boundary leaf passes the separation criterion.
+// probe point on a channel's mid-surface (truth.json, written by the generator) is
+// interior, and almost every boundary leaf passes the separation criterion — and the
+// thickness τ there is the channel's true width to the tolerance in expected.json (15%).
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "core/log.hpp"
 #include "io/read_surface.hpp"
 #include "pipeline/run_octree.hpp"
+#include "pipeline/run_skeleton.hpp"
 
 using namespace octometric;
 
@@ -36,7 +38,7 @@ double octree_h_min(const std::filesystem::path& ini) {
 
 }  // namespace
 
-TEST_CASE("water-jacket cases: every channel holds interior cells at its probes") {
+TEST_CASE("water-jacket cases: interior cells and τ = the channel width at every probe") {
   set_log_quiet(true);
   const std::filesystem::path cases = std::filesystem::path(OCTOMETRIC_SOURCE_DIR) / "cases";
   int checked = 0;
@@ -44,8 +46,9 @@ TEST_CASE("water-jacket cases: every channel holds interior cells at its probes"
     const auto dir = cases / name;
     INFO(name);
     REQUIRE(std::filesystem::exists(dir / "truth.json"));
-    std::ifstream truth_in(dir / "truth.json");
+    std::ifstream truth_in(dir / "truth.json"), expected_in(dir / "expected.json");
     const auto truth = nlohmann::json::parse(truth_in);
+    const double tolerance = nlohmann::json::parse(expected_in).at("thickness_tolerance");
     pipeline::PipelineOptions options;
     options.octree.h_min = octree_h_min(dir / "case.ini");
     Summary summary;
@@ -53,6 +56,7 @@ TEST_CASE("water-jacket cases: every channel holds interior cells at its probes"
         pipeline::run_surface_stage(io::read_surface(dir / "input.stl"), options, name, summary);
     CHECK(surface.surface.topology.component.at(0).genus == truth.at("genus").get<int>());
     const auto stage = pipeline::run_octree_stage(surface, options, summary);
+    const auto skeleton = pipeline::run_skeleton_stage(stage, options, summary);
     const auto& t = stage.octree;
     for (const auto& probe : truth.at("probes")) {
       const auto p = probe.at("point");
@@ -62,6 +66,11 @@ TEST_CASE("water-jacket cases: every channel holds interior cells at its probes"
       INFO(probe.at("name").get<std::string>() << " width " << probe.at("width"));
       // Interior: the cell meets no triangle, so it fits between the channel's walls.
       CHECK(t.cell_class[size_t(leaf)] == octree::CellClass::interior);
+      const double width = probe.at("width").get<double>();
+      const double tau = skeleton.skeleton.thickness[size_t(leaf)];
+      INFO("τ = " << tau);
+      CHECK(std::abs(tau - width) <= tolerance * width);
+      CHECK(std::abs(tau - width) <= 0.06 * width);  // measured: within 5.3% on every probe
       ++checked;
     }
     const auto boundary = summary.at("octree.boundary").get<double>();

@@ -1,0 +1,31 @@
+#pragma once
+// Options of the skeleton stage; keys `skeleton.<name>` (dashes for underscores).
+#include <numbers>
+#include <string>
+
+namespace octometric::skeleton {
+
+/// Where the Dirichlet value τ of a kept skeleton cell comes from (doc/skeleton.md).
+enum class ThicknessFrom {
+  chessboard,  ///< 2δ, the chessboard distance transform (Tchon §4.2)
+  centre,      ///< 2 × the Euclidean distance from the cell centre to the surface
+  euclidean,   ///< the Euclidean medial-ball estimate from the cell's corners (default)
+};
+
+/// "chessboard", "centre", "euclidean".
+const char* to_string(ThicknessFrom t);
+/// Inverse of to_string; throws BadOption naming the key for anything else.
+ThicknessFrom parse_thickness_from(const std::string& text);
+
+struct Options {
+  /// Skeleton cells whose separation angle is below this are pruned (radians; 120°).
+  double prune_angle = 2 * std::numbers::pi / 3;
+  ThicknessFrom thickness_from = ThicknessFrom::euclidean;
+  /// The thickness system is solved to ‖b − Aτ‖ ≤ tolerance ‖b‖.
+  double solver_tolerance = 1e-10;
+
+  /// Throws BadOption naming the key of an out-of-range value.
+  void validate() const;
+};
+
+}  // namespace octometric::skeleton
