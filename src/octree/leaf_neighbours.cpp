@@ -15,12 +15,13 @@ Adjacency leaf_neighbours(const LinearOctree& tree, std::span<const Index> leave
 #pragma omp parallel if (blocks > 1)
   {
     std::vector<Index> around;
+    NeighbourCache cache;  // consecutive leaves share most searches
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t b = 0; b < blocks; ++b) {
       auto& block_ids = ids[size_t(b)];
       auto& block_counts = counts[size_t(b)];
       for (std::ptrdiff_t k = b * kBlock; k < std::min(n, (b + 1) * kBlock); ++k) {
-        tree.neighbours(leaves[size_t(k)], c, around);
+        tree.neighbours(leaves[size_t(k)], c, around, cache);
         block_counts.push_back(Index(around.size()));
         block_ids.insert(block_ids.end(), around.begin(), around.end());
       }

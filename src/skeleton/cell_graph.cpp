@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "octree/build_steps.hpp"
+
 namespace octometric::skeleton {
 
 bool shares_face(const octree::Octant& a, const octree::Octant& b) {
@@ -29,48 +31,26 @@ CellGraph build_cell_graph(const octree::Octree& octree) {
       g.node[size_t(i)] = Index(g.leaf.size());
       g.leaf.push_back(i);
     }
-  const std::ptrdiff_t n = std::ptrdiff_t(g.leaf.size());
+  const Index n = g.size();
   g.touches_exterior.assign(size_t(n), 0);
-
-  // Fixed-size blocks, filled in parallel and concatenated in block order.
-  constexpr std::ptrdiff_t kBlock = 1024;
-  const std::ptrdiff_t blocks = (n + kBlock - 1) / kBlock;
-  std::vector<std::vector<Index>> ids(static_cast<size_t>(blocks));
-  std::vector<std::vector<Index>> counts(ids.size());
-#pragma omp parallel if (blocks > 1)
-  {
-    std::vector<Index> around;
-    octree::NeighbourCache cache;
-#pragma omp for schedule(dynamic, 1)
-    for (std::ptrdiff_t b = 0; b < blocks; ++b) {
-      auto& block_ids = ids[size_t(b)];
-      auto& block_counts = counts[size_t(b)];
-      for (std::ptrdiff_t k = b * kBlock; k < std::min(n, (b + 1) * kBlock); ++k) {
-        tree.neighbours(g.leaf[size_t(k)], octree::Connectivity::face_edge_vertex, around, cache);
-        Index count = 0;
-        for (const Index j : around) {
-          const Index m = g.node[size_t(j)];
-          if (m < 0) {
-            g.touches_exterior[size_t(k)] = 1;
-          } else {
-            block_ids.push_back(m);
-            ++count;
-          }
-        }
-        block_counts.push_back(count);
-      }
+  // All vertex neighbours (in parallel, thread-count independent), then the exterior ones
+  // dropped in place and the rest renumbered as nodes.
+  auto adj = octree::detail::leaf_neighbours(tree, g.leaf, octree::Connectivity::face_edge_vertex);
+  g.offsets.assign(size_t(n) + 1, 0);
+  std::int64_t kept = 0;
+  for (Index k = 0; k < n; ++k) {
+    for (std::int64_t e = adj.offsets[size_t(k)]; e < adj.offsets[size_t(k) + 1]; ++e) {
+      const Index m = g.node[size_t(adj.ids[size_t(e)])];
+      if (m < 0)
+        g.touches_exterior[size_t(k)] = 1;
+      else
+        adj.ids[size_t(kept++)] = m;
     }
+    g.offsets[size_t(k) + 1] = kept;
   }
-  g.offsets.reserve(size_t(n) + 1);
-  g.offsets.push_back(0);
-  size_t total = 0;
-  for (const auto& b : ids) total += b.size();
-  g.neighbour.reserve(total);
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
-    for (const Index c : counts[size_t(b)]) g.offsets.push_back(g.offsets.back() + c);
-    g.neighbour.insert(g.neighbour.end(), ids[size_t(b)].begin(), ids[size_t(b)].end());
-    std::vector<Index>().swap(ids[size_t(b)]);
-  }
+  adj.ids.resize(size_t(kept));
+  adj.ids.shrink_to_fit();
+  g.neighbour = std::move(adj.ids);
   return g;
 }
 
