@@ -1,6 +1,8 @@
-// Every shared model builds an octree with default options; its leaf count, level
-// histogram and class counts match the figures stored in octree_expected.json (written
-// only by tools/bless_models.py), within the file's tolerances.
+// Every shared model builds an octree and a skeleton with default options; its leaf
+// count, level histogram, class counts, skeleton counts and median thickness match the
+// figures stored in octree_expected.json (written only by tools/bless_models.py),
+// within the file's tolerances; τ is positive and finite on every interior and
+// boundary leaf and no larger than the bounding-box diagonal.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -10,10 +12,11 @@
 #include "core/log.hpp"
 #include "io/read_surface.hpp"
 #include "pipeline/run_octree.hpp"
+#include "pipeline/run_skeleton.hpp"
 
 using namespace octometric;
 
-TEST_CASE("every shared model builds its stored octree") {
+TEST_CASE("every shared model builds its stored octree and skeleton") {
   set_log_quiet(true);
   std::ifstream in(std::filesystem::path(OCTOMETRIC_SOURCE_DIR) /
                    "tests/models/octree_expected.json");
@@ -22,6 +25,8 @@ TEST_CASE("every shared model builds its stored octree") {
   const double tol_leaves = expected["tolerance"]["leaves"];
   const double tol_classes = expected["tolerance"]["classes"];
   const double tol_levels = expected["tolerance"]["levels"];
+  const double tol_skeleton = expected["tolerance"]["skeleton"];
+  const double tol_thickness = expected["tolerance"]["thickness"];
   auto near = [](double got, double want, double rel) {
     return std::abs(got - want) <= rel * std::max(want, 20.0);
   };
@@ -45,6 +50,26 @@ TEST_CASE("every shared model builds its stored octree") {
     for (size_t l = 0; l < lv.size(); ++l) {
       INFO("level " << l << ": " << got["levels"][l] << " vs " << lv[l]);
       CHECK(near(got["levels"][l], lv[l], tol_levels));
+    }
+
+    const auto skel = pipeline::run_skeleton_stage(stage, options, summary);
+    const auto& sj = summary.json();
+    for (const auto& [key, where] :
+         {std::pair{"skeleton_cells", "cells"}, std::pair{"skeleton_kept", "kept"}}) {
+      INFO(key << ": " << sj["skeleton"][where] << " vs " << fig[key]);
+      CHECK(near(sj["skeleton"][where], fig[key], tol_skeleton));
+    }
+    const double median = sj["thickness"]["median"], want = fig["thickness_median"];
+    CHECK(std::abs(median - want) <= tol_thickness * want);
+    CHECK(sj["skeleton"]["kept"].get<double>() >= 1);
+    const double diagonal = bounding_box(mesh.V).diagonal();
+    const auto& tau = skel.skeleton.thickness;
+    for (size_t i = 0; i < tau.size(); ++i) {
+      if (stage.octree.cell_class[i] == octree::CellClass::exterior) continue;
+      if (!(std::isfinite(tau[i]) && tau[i] > 0 && tau[i] <= diagonal)) {
+        FAIL_CHECK("leaf " << i << ": τ = " << tau[i]);
+        break;
+      }
     }
   }
 }
