@@ -76,7 +76,7 @@ po::options_description stage_options(pipeline::PipelineOptions& o) {
   skeleton.add_options()(
       "skeleton.prune-angle",
       po::value<double>()
-          ->default_value(o.skeleton.prune_angle * 180 / std::numbers::pi)
+          ->default_value(skeleton::to_degrees(o.skeleton.prune_angle))
           ->notifier([&o](double deg) { o.skeleton.prune_angle = deg * std::numbers::pi / 180; }),
       "skeleton cells whose separation angle is below this are pruned, degrees")(
       "skeleton.thickness-from",

@@ -38,7 +38,7 @@ SkeletonStage run_skeleton_stage(const OctreeStage& octree, const PipelineOption
   summary.set("skeleton.cells", r.cells);
   summary.set("skeleton.pruned", r.pruned);
   summary.set("skeleton.kept", r.cells - r.pruned);
-  summary.set("skeleton.prune_angle_deg", options.skeleton.prune_angle * 180 / std::numbers::pi);
+  summary.set("skeleton.prune_angle_deg", skeleton::to_degrees(options.skeleton.prune_angle));
   summary.set("skeleton.delta_max", d_max);
   summary.set("thickness.from", skeleton::to_string(options.skeleton.thickness_from));
   summary.set("thickness.min", t_min);

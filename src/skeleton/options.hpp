@@ -1,5 +1,6 @@
 #pragma once
 // Options of the skeleton stage; keys `skeleton.<name>` (dashes for underscores).
+#include <cmath>
 #include <numbers>
 #include <string>
 
@@ -16,6 +17,11 @@ enum class ThicknessFrom {
 const char* to_string(ThicknessFrom t);
 /// Inverse of to_string; throws BadOption naming the key for anything else.
 ThicknessFrom parse_thickness_from(const std::string& text);
+
+/// Radians to degrees, rounded to 1e-9° so that 2π/3 prints as 120.
+inline double to_degrees(double radians) {
+  return std::round(radians * (180 / std::numbers::pi) * 1e9) / 1e9;
+}
 
 struct Options {
   /// Skeleton cells whose separation angle is below this are pruned (radians; 120°).
