@@ -27,8 +27,10 @@ struct Options {
   /// Skeleton cells whose separation angle is below this are pruned (radians; 120°).
   double prune_angle = 2 * std::numbers::pi / 3;
   ThicknessFrom thickness_from = ThicknessFrom::euclidean;
-  /// The thickness system is solved to ‖b − Aτ‖ ≤ tolerance ‖b‖.
-  double solver_tolerance = 1e-10;
+  /// The thickness system is solved until one more sweep of Eq. 2 would change no τ by
+  /// more than this fraction of the largest τ (thickness.hpp). The error in τ is then
+  /// about 20× this (measured: 2e-5 at 1e-6, 8e-8 at 1e-8).
+  double solver_tolerance = 1e-6;
 
   /// Throws BadOption naming the key of an out-of-range value.
   void validate() const;

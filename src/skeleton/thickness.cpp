@@ -15,23 +15,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Σ v_i² in fixed blocks summed in block order: the same bits for any thread count.
-double squared_norm(const std::vector<double>& v) {
-  constexpr std::ptrdiff_t kBlock = 4096;
-  const std::ptrdiff_t n = std::ptrdiff_t(v.size()), blocks = (n + kBlock - 1) / kBlock;
-  std::vector<double> partial(size_t(blocks), 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
-    double s = 0;
-    for (std::ptrdiff_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
-      s += v[size_t(i)] * v[size_t(i)];
-    partial[size_t(b)] = s;
-  }
-  double s = 0;
-  for (const double p : partial) s += p;
-  return s;
-}
-
 std::vector<double> scatter(const CellGraph& graph, const ThicknessSystem& system,
                             const double* x) {
   std::vector<double> tau(size_t(graph.size()));
@@ -158,81 +141,150 @@ ThicknessSystem assemble_thickness(const octree::Octree& octree, const CellGraph
   return s;
 }
 
+namespace {
+
+// Fixed-size blocks summed in block order: the same bits for any thread count.
+constexpr std::ptrdiff_t kBlock = 4096;
+
+template <typename F>
+double block_sum(std::ptrdiff_t n, F&& term) {
+  const std::ptrdiff_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<double> partial(size_t(blocks), 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    double s = 0;
+    for (std::ptrdiff_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) s += term(i);
+    partial[size_t(b)] = s;
+  }
+  double s = 0;
+  for (const double p : partial) s += p;
+  return s;
+}
+
+// r = b − A x, row by row in parallel.
+void residual_of(const ThicknessSystem& s, const double* x, double* r) {
+  const std::ptrdiff_t rows = s.rows;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < rows; ++i) {
+    double sum = s.rhs[size_t(i)] - s.diagonal[size_t(i)] * x[i];
+    for (auto e = s.offsets[size_t(i)]; e < s.offsets[size_t(i) + 1]; ++e)
+      sum += s.weight[size_t(e)] * x[s.column[size_t(e)]];
+    r[i] = sum;
+  }
+}
+
+// The convergence measure of SolveReport, and ‖r‖ / ‖b‖.
+void measure(const ThicknessSystem& s, const double* x, const double* r, double b_norm,
+             SolveReport& report) {
+  double update = 0, scale = 0;
+  for (Index i = 0; i < s.rows; ++i) {
+    update = std::max(update, std::abs(r[i]) / s.diagonal[size_t(i)]);
+    scale = std::max(scale, std::abs(x[i]));
+  }
+  for (const double v : s.fixed)
+    if (!std::isnan(v)) scale = std::max(scale, std::abs(v));
+  report.residual = scale > 0 ? update / scale : update;
+  const double r2 = block_sum(s.rows, [&](std::ptrdiff_t i) { return r[i] * r[i]; });
+  report.l2_residual = b_norm > 0 ? std::sqrt(r2) / b_norm : std::sqrt(r2);
+}
+
+}  // namespace
+
 std::vector<double> solve_thickness(const CellGraph& graph, const ThicknessSystem& s,
                                     double tolerance, SolveReport& report) {
-  using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+  using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
   report = {};
   if (s.rows == 0) {
     report.converged = true;
     return scatter(graph, s, nullptr);
   }
-  // The rows with the diagonal inserted in column order (columns ascend with node ids).
-  Matrix a(s.rows, s.rows);
-  a.resizeNonZeros(Eigen::Index(s.column.size()) + s.rows);
-  int* outer = a.outerIndexPtr();
-  int* inner = a.innerIndexPtr();
-  double* value = a.valuePtr();
-  int k = 0;
-  for (Index r = 0; r < s.rows; ++r) {
-    outer[r] = k;
-    bool diagonal_done = false;
-    for (auto e = s.offsets[size_t(r)]; e < s.offsets[size_t(r) + 1]; ++e) {
-      if (!diagonal_done && s.column[size_t(e)] > r) {
-        inner[k] = r;
-        value[k++] = s.diagonal[size_t(r)];
-        diagonal_done = true;
-      }
-      inner[k] = s.column[size_t(e)];
-      value[k++] = -s.weight[size_t(e)];
+  // The lower triangle, column by column (the matrix is symmetric, so row r's entries
+  // with column <= r are column r's entries with row >= r), for the IC factor.
+  Matrix lower(s.rows, s.rows);
+  {
+    std::vector<int> count(size_t(s.rows), 1);
+    for (Index r = 0; r < s.rows; ++r)
+      for (auto e = s.offsets[size_t(r)]; e < s.offsets[size_t(r) + 1]; ++e)
+        if (s.column[size_t(e)] > r) ++count[size_t(r)];
+    lower.reserve(count);
+    for (Index r = 0; r < s.rows; ++r) {
+      lower.insert(r, r) = s.diagonal[size_t(r)];
+      for (auto e = s.offsets[size_t(r)]; e < s.offsets[size_t(r) + 1]; ++e)
+        if (s.column[size_t(e)] > r) lower.insert(s.column[size_t(e)], r) = -s.weight[size_t(e)];
     }
-    if (!diagonal_done) {
-      inner[k] = r;
-      value[k++] = s.diagonal[size_t(r)];
-    }
+    lower.makeCompressed();
   }
-  outer[s.rows] = k;
-
-  const Eigen::Map<const Eigen::VectorXd> b(s.rhs.data(), s.rows);
-  const Eigen::Map<const Eigen::VectorXd> x0(s.start.data(), s.rows);
-  Eigen::ConjugateGradient<
-      Matrix, Eigen::Lower | Eigen::Upper,
-      Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
-      cg;
-  cg.setTolerance(tolerance);
-  cg.setMaxIterations(std::max<Index>(1000, std::min<Index>(s.rows, 100000)));
-  cg.compute(a);
-  if (cg.info() != Eigen::Success)
+  Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>> ic;
+  ic.compute(lower);
+  if (ic.info() != Eigen::Success)
     throw NumericalFailure("thickness: the incomplete Cholesky factorisation failed");
-  const Eigen::VectorXd x = cg.solveWithGuess(b, x0);
-  report.iterations = int(cg.iterations());
-  report.residual = cg.error();
-  report.converged = cg.info() == Eigen::Success;
+  Matrix().swap(lower);
+
+  const std::ptrdiff_t n = s.rows;
+  const double b_norm = std::sqrt(
+      block_sum(n, [&](std::ptrdiff_t i) { return s.rhs[size_t(i)] * s.rhs[size_t(i)]; }));
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(s.start.data(), n);
+  Eigen::VectorXd r(n), z(n), p(n), q(n);
+  residual_of(s, x.data(), r.data());
+  measure(s, x.data(), r.data(), b_norm, report);
+  const int max_iterations = int(std::max<Index>(1000, std::min<Index>(s.rows, 100000)));
+  z = ic.solve(r);
+  p = z;
+  double rz = block_sum(n, [&](std::ptrdiff_t i) { return r[i] * z[i]; });
+  while (report.residual > tolerance && report.iterations < max_iterations) {
+    // q = A p
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      double sum = s.diagonal[size_t(i)] * p[i];
+      for (auto e = s.offsets[size_t(i)]; e < s.offsets[size_t(i) + 1]; ++e)
+        sum -= s.weight[size_t(e)] * p[s.column[size_t(e)]];
+      q[i] = sum;
+    }
+    const double pq = block_sum(n, [&](std::ptrdiff_t i) { return p[i] * q[i]; });
+    if (!(pq > 0)) break;  // p = 0: converged to rounding
+    const double alpha = rz / pq;
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+    }
+    ++report.iterations;
+    measure(s, x.data(), r.data(), b_norm, report);
+    if (report.residual <= tolerance) break;
+    z = ic.solve(r);
+    const double rz_next = block_sum(n, [&](std::ptrdiff_t i) { return r[i] * z[i]; });
+    const double beta = rz_next / rz;
+    rz = rz_next;
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+  }
+  // The recurrence's r drifts from b − Ax by rounding: report the true residual.
+  residual_of(s, x.data(), r.data());
+  measure(s, x.data(), r.data(), b_norm, report);
+  report.converged = report.residual <= tolerance;
   if (!report.converged)
-    throw NumericalFailure("thickness: conjugate gradients stopped at relative residual " +
-                           std::to_string(cg.error()) + " after " +
-                           std::to_string(cg.iterations()) + " iterations");
+    throw NumericalFailure("thickness: conjugate gradients reached a residual of " +
+                           std::to_string(report.residual) + " (tolerance " +
+                           std::to_string(tolerance) + ") after " +
+                           std::to_string(report.iterations) + " iterations");
   return scatter(graph, s, x.data());
 }
 
 std::vector<double> iterate_thickness(const CellGraph& graph, const ThicknessSystem& s,
                                       double tolerance, int max_sweeps, SolveReport& report) {
   report = {};
-  std::vector<double> x = s.start, next(x.size()), residual(x.size());
-  const double b_norm = std::sqrt(squared_norm(s.rhs));
+  std::vector<double> x = s.start, residual(x.size());
+  const double b_norm = std::sqrt(
+      block_sum(s.rows, [&](std::ptrdiff_t i) { return s.rhs[size_t(i)] * s.rhs[size_t(i)]; }));
   const std::ptrdiff_t rows = s.rows;
-  for (; report.iterations < max_sweeps;) {
+  for (;;) {
+    residual_of(s, x.data(), residual.data());
+    measure(s, x.data(), residual.data(), b_norm, report);
+    if (report.residual <= tolerance || report.iterations >= max_sweeps) break;
+      // Eq. 2: τ_i += Σ_j (τ_j − τ_i) / l_ij / Σ_j 1 / l_ij, i.e. x += D⁻¹ (b − A x).
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t r = 0; r < rows; ++r) {
-      double sum = s.rhs[size_t(r)];
-      for (auto e = s.offsets[size_t(r)]; e < s.offsets[size_t(r) + 1]; ++e)
-        sum += s.weight[size_t(e)] * x[size_t(s.column[size_t(e)])];
-      residual[size_t(r)] = sum - s.diagonal[size_t(r)] * x[size_t(r)];
-      next[size_t(r)] = sum / s.diagonal[size_t(r)];
-    }
-    // The residual of x, the iterate this sweep started from.
-    report.residual = b_norm > 0 ? std::sqrt(squared_norm(residual)) / b_norm : 0.0;
-    if (report.residual <= tolerance) break;
-    x.swap(next);
+    for (std::ptrdiff_t i = 0; i < rows; ++i)
+      x[size_t(i)] += residual[size_t(i)] / s.diagonal[size_t(i)];
     ++report.iterations;
   }
   report.converged = report.residual <= tolerance;

@@ -43,19 +43,27 @@ ThicknessSystem assemble_thickness(const octree::Octree& octree, const CellGraph
                                    const std::vector<double>& maximal_value,
                                    const std::vector<double>& delta_world);
 
+/// Convergence is measured in τ's own units: the largest correction one more sweep of
+/// Eq. 2 would make, relative to the largest τ, max_i |r_i| / A_ii / max_i |τ_i| with
+/// r = b − Aτ. (‖r‖ / ‖b‖ is a poor measure here: b lives only on the few rows next to
+/// Dirichlet cells, while fine cells carry weights 1 / l hundreds of times larger, so
+/// a relative 2-norm of 1e-10 asks for τ to ~1e-13 in the fine rows.)
 struct SolveReport {
   int iterations = 0;
-  double residual = 0;  ///< ‖b − Aτ‖ / ‖b‖ at the end
+  double residual = 0;     ///< the measure above at the end
+  double l2_residual = 0;  ///< ‖b − Aτ‖ / ‖b‖ at the end, for reference
   bool converged = false;
 };
 
-/// τ per node: the system solved by preconditioned conjugate gradients to `tolerance`
-/// (relative residual). Throws NumericalFailure if it does not converge.
+/// τ per node: the system solved by conjugate gradients preconditioned by an incomplete
+/// Cholesky factor (Eigen's), with parallel products and fixed-order sums (the result
+/// does not depend on the thread count), until the residual measure is at most
+/// `tolerance`. Throws NumericalFailure if it does not converge.
 std::vector<double> solve_thickness(const CellGraph& graph, const ThicknessSystem& system,
                                     double tolerance, SolveReport& report);
 
 /// τ per node by the paper's iteration (Eq. 2, Jacobi sweeps in parallel), from the same
-/// start, until the relative residual is at most `tolerance` or `max_sweeps` sweeps.
+/// start, until the residual measure is at most `tolerance` or `max_sweeps` sweeps.
 /// For tests and the benchmark.
 std::vector<double> iterate_thickness(const CellGraph& graph, const ThicknessSystem& system,
                                       double tolerance, int max_sweeps, SolveReport& report);

@@ -97,9 +97,9 @@ TEST_CASE("thickness: the sparse solve equals the paper's iteration run to conve
   for (size_t n = 0; n < solved.size(); ++n)
     worst = std::max(worst, std::abs(solved[n] - iterated[n]) / solved[n]);
   CHECK(worst <= 1e-8);
-  // The stage's own τ (tolerance 1e-10) is the same field.
+  // The stage's own τ (default tolerance 1e-6) is the same field to 1e-4.
   for (Index n = 0; n < graph.size(); ++n)
-    REQUIRE(s.thickness[size_t(graph.leaf[size_t(n)])] == Approx(solved[size_t(n)]).epsilon(1e-7));
+    REQUIRE(s.thickness[size_t(graph.leaf[size_t(n)])] == Approx(solved[size_t(n)]).epsilon(1e-4));
   // Dirichlet cells keep their value; the rest lie within the Dirichlet range.
   const auto [lo, hi] = std::minmax_element(s.cell_thickness.begin(), s.cell_thickness.end());
   for (Index n = 0; n < graph.size(); ++n) {
