@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "metric/options.hpp"
 
 namespace po = boost::program_options;
 
@@ -26,6 +27,11 @@ const char* const kUsage =
     "  octree     the surface stage, then the digital-topology octree: curvature\n"
     "             refinement, 2:1 balance, classification, separation criterion.\n"
     "             Writes DIR/surface.vtp, DIR/octree.vtu and DIR/summary.json.\n"
+    "  run        every stage up to the metric field: the skeleton stage, then boundary\n"
+    "             metrics, diffusion and gradation. Writes DIR/field.omf, DIR/metric.vtu,\n"
+    "             DIR/surface.vtp, DIR/skeleton.vtu and DIR/summary.json.\n"
+    "  query      octometric query FIELD.omf [--points FILE]: the metric at each `x y z`\n"
+    "             line (stdin by default): six components and three sizes per line.\n"
     "  skeleton   the octree stage, then the chessboard distance transform, the medial-\n"
     "             axis skeleton with separation-angle pruning, and the thickness field.\n"
     "             Writes DIR/surface.vtp, DIR/octree.vtu (with delta, thickness and\n"
@@ -90,8 +96,31 @@ po::options_description stage_options(pipeline::PipelineOptions& o) {
       "skeleton.solver-tolerance",
       po::value(&o.skeleton.solver_tolerance)->default_value(o.skeleton.solver_tolerance),
       "relative residual to which the thickness system is solved");
+  po::options_description metric("metric stage");
+  metric.add_options()("metric.cells-across",
+                       po::value(&o.metric.cells_across)->default_value(o.metric.cells_across),
+                       "c of the thickness size h = tau / c: cells across a thin part")(
+      "metric.curvature-angle",
+      po::value<double>()
+          ->default_value(skeleton::to_degrees(o.metric.curvature_angle))
+          ->notifier([&o](double deg) { o.metric.curvature_angle = deg * std::numbers::pi / 180; }),
+      "θ of the curvature size h = θ / |κ|, degrees")(
+      "metric.diffusion",
+      po::value<std::string>()
+          ->default_value(metric::to_string(o.metric.diffusion))
+          ->notifier(
+              [&o](const std::string& d) { o.metric.diffusion = metric::parse_diffusion(d); }),
+      "diffusion of the boundary metrics into the interior: euclidean (the paper, term by "
+      "term) or log-euclidean (of log M: SPD, no swelling)")(
+      "metric.gradation", po::value(&o.metric.gradation)->default_value(o.metric.gradation),
+      "largest growth of sizes per unit of length between neighbouring cells (0: off)")(
+      "metric.h-inf", po::value(&o.metric.h_inf)->default_value(o.metric.h_inf),
+      "size at infinity, for exterior cells (0: the bounding-box diagonal)")(
+      "metric.solver-tolerance",
+      po::value(&o.metric.solver_tolerance)->default_value(o.metric.solver_tolerance),
+      "tolerance of the diffusion solves (largest Eq. 4 correction, relative)");
   po::options_description all;
-  all.add(surface).add(curvature).add(octree).add(skeleton);
+  all.add(surface).add(curvature).add(octree).add(skeleton).add(metric);
   return all;
 }
 
@@ -116,7 +145,8 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
     return inv;
   }
   inv.command = args[0];
-  if (inv.command != "surface" && inv.command != "octree" && inv.command != "skeleton")
+  if (inv.command != "surface" && inv.command != "octree" && inv.command != "skeleton" &&
+      inv.command != "run" && inv.command != "query")
     throw BadOption("unknown command '" + inv.command + "' (run `octometric --help`)");
   args.erase(args.begin());
 
@@ -125,6 +155,10 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
   general.add_options()("help,h", "show this help")("out,o", po::value<std::string>(),
                                                     "output folder (created if missing)")(
       "config,c", po::value(&config), "INI file with the same keys ([surface] feature-angle = 30)")(
+      "points", po::value<std::string>(&inv.points),
+      "query: file of `x y z` lines (default: stdin)")(
+      "interpolation", po::value<std::string>(&inv.interpolation)->default_value("cell"),
+      "query: cell (constant per leaf) or log-euclidean (trilinear in log M)")(
       "threads", po::value(&inv.options.threads)->default_value(0),
       "worker threads (0: all cores)")("quiet,q", po::bool_switch(&inv.quiet),
                                        "no progress lines on stderr");
@@ -165,6 +199,13 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
   }
   if (!vm.count("input"))
     throw BadOption("missing INPUT file (octometric " + inv.command + " INPUT --out DIR)");
+  if (inv.command == "query") {
+    if (inv.interpolation != "cell" && inv.interpolation != "log-euclidean")
+      throw BadOption("--interpolation = " + inv.interpolation + ": must be cell or log-euclidean");
+    inv.input = vm["input"].as<std::string>();
+    inv.options.validate();
+    return inv;
+  }
   if (!vm.count("out")) throw BadOption("missing --out DIR");
   inv.input = vm["input"].as<std::string>();
   inv.out_dir = vm["out"].as<std::string>();

@@ -11,11 +11,14 @@
 namespace octometric::app {
 
 struct Invocation {
-  std::string command;  ///< "surface", "octree", "skeleton", or empty for top-level --help / --version
+  std::string command;  ///< "surface", "octree", "skeleton", "run", "query", or empty for top-level
+                        ///< --help / --version
   std::filesystem::path input;
   std::filesystem::path out_dir;
   pipeline::PipelineOptions options;
   bool quiet = false;
+  std::string points;                    ///< query: file of points (empty: stdin)
+  std::string interpolation = "cell";    ///< query: cell or log-euclidean
   std::optional<std::string> help_text;  ///< set when --help was asked: print it and exit 0
 };
 

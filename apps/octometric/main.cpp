@@ -1,11 +1,13 @@
 // octometric command-line tool: parse, call the library, map errors to exit codes.
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <iostream>
 
 #include "command_line.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "pipeline/run_metric.hpp"
 #include "pipeline/run_octree.hpp"
 #include "pipeline/run_skeleton.hpp"
 #include "pipeline/run_surface.hpp"
@@ -34,6 +36,19 @@ int main(int argc, char** argv) {
       pipeline::run_octree_command(inv.input, inv.out_dir, inv.options);
     else if (inv.command == "skeleton")
       pipeline::run_skeleton_command(inv.input, inv.out_dir, inv.options);
+    else if (inv.command == "run")
+      pipeline::run_command(inv.input, inv.out_dir, inv.options);
+    else if (inv.command == "query") {
+      const auto how = inv.interpolation == "cell" ? metric::Interpolation::cell
+                                                   : metric::Interpolation::log_euclidean;
+      if (inv.points.empty()) {
+        pipeline::query_command(inv.input, std::cin, "stdin", how, std::cout);
+      } else {
+        std::ifstream points(inv.points);
+        if (!points) throw BadInput(inv.points + ": cannot open points file");
+        pipeline::query_command(inv.input, points, inv.points, how, std::cout);
+      }
+    }
     return 0;
   } catch (const BadOption& e) {
     return fail(ExitCode::bad_option, e.what());

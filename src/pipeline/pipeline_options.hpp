@@ -2,6 +2,7 @@
 // Options of a whole run: one struct per stage, composed. Command-line and INI keys are
 // `<stage>.<field-with-dashes>` (see apps/octometric/options.cpp).
 #include "curvature/estimate_curvatures.hpp"
+#include "metric/options.hpp"
 #include "octree/options.hpp"
 #include "skeleton/options.hpp"
 #include "surface/options.hpp"
@@ -13,6 +14,7 @@ struct PipelineOptions {
   curvature::Options curvature;
   octree::Options octree;
   skeleton::Options skeleton;
+  metric::Options metric;
   int threads = 0;  ///< 0: OpenMP default
 
   void validate() const {
@@ -20,6 +22,7 @@ struct PipelineOptions {
     curvature.validate();
     octree.validate();
     skeleton.validate();
+    metric.validate();
   }
 };
 

@@ -1,0 +1,234 @@
+#include "metric/build_metric.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <queue>
+#include <utility>
+
+#include "core/stopwatch.hpp"
+#include "skeleton/cell_graph.hpp"
+
+namespace octometric::metric {
+namespace {
+
+Vec3 row(const Points& p, Index i) {
+  return p.row(i).transpose();
+}
+
+// An orthonormal pair spanning the plane orthogonal to the unit vector n.
+std::pair<Vec3, Vec3> tangent_basis(const Vec3& n) {
+  const Vec3 a = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 e1 = (a - a.dot(n) * n).normalized();
+  return {e1, n.cross(e1)};
+}
+
+// Metric repaired to SPD: eigenvalues clamped to [h_max⁻², h_min⁻²].
+Metric clamp_sizes(const Metric& m, double h_min, double h_max) {
+  const auto e = m.eigen();
+  Vec3 h;
+  for (int k = 0; k < 3; ++k) {
+    const double lambda = std::isfinite(e.values[k]) ? e.values[k] : 0.0;
+    h[k] = lambda > 0 ? std::clamp(1 / std::sqrt(lambda), h_min, h_max) : h_max;
+  }
+  return Metric::from_sizes(e.vectors, h);
+}
+
+}  // namespace
+
+SurfaceFrame surface_frame(const SurfaceGeometry& surface, const Vec3& p) {
+  const auto hit = surface.bvh.closest_point(p);
+  const auto& mesh = surface.split;
+  const auto& c = surface.curvature;
+  SurfaceFrame f;
+  f.point = hit.point;
+  Vec3 n = Vec3::Zero();
+  Mat3 shape = Mat3::Zero();  // Σ b_k (κ1 t1 t1ᵀ + κ2 t2 t2ᵀ) at the triangle's corners
+  for (int k = 0; k < 3; ++k) {
+    const Index v = mesh.F(hit.triangle, k);
+    const double b = hit.barycentric[k];
+    const Vec3 t1 = row(c.t1, v), t2 = row(c.t2, v);
+    n += b * row(c.normal, v);
+    shape += b * (c.k1[v] * t1 * t1.transpose() + c.k2[v] * t2 * t2.transpose());
+  }
+  if (!(n.norm() > 1e-12)) {  // opposite corner normals cancel: the face's own normal
+    const Vec3 a = mesh.corner(hit.triangle, 0), b = mesh.corner(hit.triangle, 1),
+               d = mesh.corner(hit.triangle, 2);
+    n = (b - a).cross(d - a);
+  }
+  f.n = n.normalized();
+  // Principal curvatures and directions of the tensor restricted to the tangent plane.
+  const auto [e1, e2] = tangent_basis(f.n);
+  Eigen::Matrix2d s;
+  s << e1.dot(shape * e1), e1.dot(shape * e2), e2.dot(shape * e1), e2.dot(shape * e2);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(s);
+  const int first = std::abs(eig.eigenvalues()[1]) >= std::abs(eig.eigenvalues()[0]) ? 1 : 0;
+  f.k1 = eig.eigenvalues()[first];
+  f.k2 = eig.eigenvalues()[1 - first];
+  const Eigen::Vector2d d1 = eig.eigenvectors().col(first);
+  f.t1 = (d1[0] * e1 + d1[1] * e2).normalized();
+  f.t2 = f.n.cross(f.t1);
+  return f;
+}
+
+Metric boundary_metric(const SurfaceFrame& f, double tau, const Options& options, double h_min,
+                       double h_max) {
+  auto curvature_size = [&](double k) {
+    return std::abs(k) > 0 ? std::clamp(options.curvature_angle / std::abs(k), h_min, h_max)
+                           : h_max;
+  };
+  Mat3 r;
+  r.col(0) = f.n;
+  r.col(1) = f.t1;
+  r.col(2) = f.t2;
+  const double h_tau = std::clamp(tau / options.cells_across, h_min, h_max);
+  return Metric::from_sizes(r, h_tau, curvature_size(f.k1), curvature_size(f.k2));
+}
+
+Metric grow(const Metric& m, double rate, double distance) {
+  const auto e = m.eigen();
+  Vec3 h;
+  for (int k = 0; k < 3; ++k) h[k] = 1 / std::sqrt(e.values[k]) + rate * distance;
+  return Metric::from_sizes(e.vectors, h);
+}
+
+Index apply_gradation(const octree::Octree& octree, std::vector<Metric>& metrics, double rate) {
+  if (!(rate > 0)) return 0;
+  const auto& tree = octree.tree;
+  const Index n = tree.size();
+  std::vector<double> key(static_cast<size_t>(n));
+  using Entry = std::pair<double, Index>;  // (smallest size, leaf): ties by leaf id
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  for (Index i = 0; i < n; ++i) {
+    key[size_t(i)] = metrics[size_t(i)].h_min();
+    queue.emplace(key[size_t(i)], i);
+  }
+  std::vector<char> changed(size_t(n), 0);
+  std::vector<Index> around;
+  octree::NeighbourCache cache;
+  while (!queue.empty()) {
+    const auto [h, i] = queue.top();
+    queue.pop();
+    if (h != key[size_t(i)]) continue;  // stale: i shrank since
+    const Vec3 ci = octree.frame.cell_centre(tree.leaf(i));
+    tree.neighbours(i, octree::Connectivity::face, around, cache);
+    for (const Index j : around) {
+      const double l = (octree.frame.cell_centre(tree.leaf(j)) - ci).norm();
+      const Metric g = grow(metrics[size_t(i)], rate, l);
+      const Metric& mj = metrics[size_t(j)];
+      const Metric both = intersect(mj, g);
+      // Unchanged unless some entry moved by more than rounding of the largest one.
+      double diff = 0, scale = 0;
+      for (int k = 0; k < 6; ++k) {
+        diff = std::max(diff, std::abs(both.m[size_t(k)] - mj.m[size_t(k)]));
+        scale = std::max(scale, std::abs(mj.m[size_t(k)]));
+      }
+      if (diff <= 1e-12 * scale) continue;
+      metrics[size_t(j)] = both;
+      changed[size_t(j)] = 1;
+      key[size_t(j)] = both.h_min();
+      queue.emplace(key[size_t(j)], j);
+    }
+  }
+  return Index(std::count(changed.begin(), changed.end(), 1));
+}
+
+Index diffuse_metrics(const octree::Octree& octree, const skeleton::CellGraph& graph,
+                      std::vector<Metric>& metrics, const std::vector<char>& fixed_leaf,
+                      Diffusion diffusion, double tolerance, double h_min, double h_max,
+                      skeleton::SolveReport& worst) {
+  worst = {};
+  std::vector<char> fixed(size_t(graph.size()));
+  for (Index k = 0; k < graph.size(); ++k)
+    fixed[size_t(k)] = fixed_leaf[size_t(graph.leaf[size_t(k)])];
+  const skeleton::Laplacian laplacian = skeleton::assemble_laplacian(octree, graph, fixed);
+  if (laplacian.rows == 0) return 0;
+  const bool log_space = diffusion == Diffusion::log_euclidean;
+  std::vector<std::vector<double>> value(6, std::vector<double>(size_t(graph.size()), 0.0));
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(graph.size()); ++k) {
+    if (!fixed[size_t(k)]) continue;
+    const Metric& m = metrics[size_t(graph.leaf[size_t(k)])];
+    const Packed p = log_space ? m.log_packed() : m.m;
+    for (int c = 0; c < 6; ++c) value[size_t(c)][size_t(k)] = p[size_t(c)];
+  }
+  std::vector<Eigen::VectorXd> solution(6);
+  for (int c = 0; c < 6; ++c)
+    solution[size_t(c)] = skeleton::laplacian_start(laplacian, value[size_t(c)], 0.0);
+  // The unit of the convergence measure per row: log-sizes are relative already; plain
+  // components are measured against the start metric's mean eigenvalue (trace / 3).
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(laplacian.rows);
+  if (!log_space)
+    for (Index r = 0; r < laplacian.rows; ++r)
+      scale[r] =
+          std::max((solution[xx][r] + solution[yy][r] + solution[zz][r]) / 3, 1 / (h_max * h_max));
+  const skeleton::LaplacianSolver solver(laplacian);
+  for (int c = 0; c < 6; ++c) {
+    const Eigen::VectorXd b = skeleton::laplacian_rhs(laplacian, value[size_t(c)]);
+    skeleton::SolveReport r;
+    solver.solve(b, solution[size_t(c)], scale, tolerance, r);
+    if (c == 0 || r.iterations > worst.iterations) worst = r;
+  }
+  std::vector<char> violation(size_t(laplacian.rows), 0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t r = 0; r < std::ptrdiff_t(laplacian.rows); ++r) {
+    Packed p;
+    for (int c = 0; c < 6; ++c) p[size_t(c)] = solution[size_t(c)][r];
+    Metric m = log_space ? Metric::exp(p) : Metric{p};
+    if (!m.is_spd()) {
+      violation[size_t(r)] = 1;
+      m = clamp_sizes(m, h_min, h_max);
+    }
+    metrics[size_t(graph.leaf[size_t(laplacian.node[size_t(r)])])] = m;
+  }
+  return Index(std::count(violation.begin(), violation.end(), 1));
+}
+
+std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeometry& surface,
+                                 const std::vector<double>& thickness, const Options& options,
+                                 MetricReport& report) {
+  options.validate();
+  report = {};
+  const auto& tree = octree.tree;
+  const Index leaves = tree.size();
+  const double diagonal = bounding_box(surface.bvh.mesh().V).diagonal();
+  report.h_inf = options.h_inf > 0 ? options.h_inf : diagonal;
+  std::vector<Metric> metrics(size_t(leaves), Metric::identity_scaled(report.h_inf));
+
+  // 1. Boundary leaves.
+  Stopwatch watch;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(leaves); ++i) {
+    if (octree.cell_class[size_t(i)] != octree::CellClass::boundary) continue;
+    const auto frame = surface_frame(surface, octree.frame.cell_centre(tree.leaf(Index(i))));
+    metrics[size_t(i)] =
+        boundary_metric(frame, thickness[size_t(i)], options, octree.h_min, octree.h_max);
+  }
+  for (const auto c : octree.cell_class) {
+    if (c == octree::CellClass::boundary) ++report.boundary;
+    if (c == octree::CellClass::interior) ++report.interior;
+    if (c == octree::CellClass::exterior) ++report.exterior;
+  }
+  report.boundary_s = watch.seconds();
+
+  // 2. Diffusion into the interior leaves: six components (or their logarithms), one
+  //    Laplacian, one factor.
+  watch.restart();
+  const skeleton::CellGraph graph = skeleton::build_cell_graph(octree);
+  std::vector<char> fixed(size_t(leaves), 0);
+  for (Index i = 0; i < leaves; ++i)
+    fixed[size_t(i)] = octree.cell_class[size_t(i)] != octree::CellClass::interior;
+  report.spd_violations =
+      diffuse_metrics(octree, graph, metrics, fixed, options.diffusion, options.solver_tolerance,
+                      octree.h_min, std::max(octree.h_max, report.h_inf), report.solve);
+  report.diffusion_s = watch.seconds();
+
+  // 3. Gradation.
+  watch.restart();
+  report.graded = apply_gradation(octree, metrics, options.gradation);
+  report.gradation_s = watch.seconds();
+  return metrics;
+}
+
+}  // namespace octometric::metric

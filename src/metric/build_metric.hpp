@@ -1,0 +1,87 @@
+#pragma once
+// The metric stage (Tchon §4.2, Eqs. 3–4; DESIGN.md stages 5–7):
+//  1. boundary metrics: at each boundary leaf, the surface point closest to its centre
+//     gives n and the curvature tensor (interpolated from the triangle's corners), so
+//     M = R diag(h_τ⁻², h_κ1⁻², h_κ2⁻²) Rᵀ, R = (n t1 t2), h_τ = τ / c_τ, h_κ = θ / |κ|,
+//     each clamped to [h_min, h_max];
+//  2. diffusion into the interior leaves (Eq. 4), the boundary leaves as Dirichlet
+//     values: the six components (euclidean) or the six components of log M
+//     (log-euclidean), one Laplacian, one factorisation, six right-hand sides;
+//  3. exterior leaves: I / h_inf²;
+//  4. gradation (beyond the paper, when metric.gradation = r > 0): no metric may ask for
+//     sizes that grow faster than r per unit of length from any face neighbour's —
+//     M_i ⊇ grow(M_j, l_ij), grow adding r·l to each of M_j's sizes along its own
+//     directions (anisotropy kept) — enforced by one front propagation from the smallest
+//     sizes out (a priority queue), intersecting as it goes.
+// Deterministic: the result does not depend on thread count or triangle order.
+#include <cstdint>
+#include <vector>
+
+#include "curvature/vertex_curvature.hpp"
+#include "metric/options.hpp"
+#include "metric/tensor.hpp"
+#include "octree/build_octree.hpp"
+#include "skeleton/cell_graph.hpp"
+#include "skeleton/laplacian.hpp"
+#include "spatial/triangle_bvh.hpp"
+#include "surface/triangle_mesh.hpp"
+
+namespace octometric::metric {
+
+/// The surface as the metric stage reads it: the triangles (the BVH's mesh) and the
+/// curvature per vertex of the patch-split mesh (same triangle order).
+struct SurfaceGeometry {
+  const spatial::TriangleBVH& bvh;
+  const surface::TriangleMesh& split;
+  const curvature::VertexCurvature& curvature;
+};
+
+struct MetricReport {
+  Index boundary = 0, interior = 0, exterior = 0;
+  Index spd_violations = 0;  ///< diffused metrics that came out not SPD (then repaired)
+  Index graded = 0;          ///< leaves whose metric gradation changed
+  double h_inf = 0;
+  skeleton::SolveReport solve;  ///< the worst of the six solves
+  double boundary_s = 0, diffusion_s = 0, gradation_s = 0;
+};
+
+/// The surface's frame at the point closest to `p`: unit normal n (interpolated from
+/// the triangle's corner normals), principal curvatures κ1 (larger |κ|), κ2 and their
+/// directions t1, t2 = n × t1 — the corners' curvature tensors κ1 t1t1ᵀ + κ2 t2t2ᵀ
+/// interpolated and restricted to the plane orthogonal to n, so (n, t1, t2) is
+/// orthonormal to rounding.
+struct SurfaceFrame {
+  Vec3 point, n, t1, t2;
+  double k1 = 0, k2 = 0;
+};
+SurfaceFrame surface_frame(const SurfaceGeometry& surface, const Vec3& p);
+
+/// Eq. 3: R diag(h_τ⁻², h_κ1⁻², h_κ2⁻²) Rᵀ with R = (n t1 t2), h_τ = τ / c_τ,
+/// h_κ = θ / |κ| (h_max for κ = 0), each clamped to [h_min, h_max].
+Metric boundary_metric(const SurfaceFrame& frame, double tau, const Options& options, double h_min,
+                       double h_max);
+
+/// Diffusion (Eq. 4) in place: the metrics of the solid's leaves that are not `fixed`
+/// (per leaf) become the solution of the face-neighbour Laplacian with the fixed ones as
+/// Dirichlet values, component by component or in log space. Exterior leaves are left
+/// as they are and take no part. Returns the number of results that were not SPD
+/// (repaired by clamping their sizes to [h_min, h_max]).
+Index diffuse_metrics(const octree::Octree& octree, const skeleton::CellGraph& graph,
+                      std::vector<Metric>& metrics, const std::vector<char>& fixed,
+                      Diffusion diffusion, double tolerance, double h_min, double h_max,
+                      skeleton::SolveReport& worst);
+
+/// Per-leaf metrics of `octree` from the thickness per leaf (skeleton stage).
+std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeometry& surface,
+                                 const std::vector<double>& thickness, const Options& options,
+                                 MetricReport& report);
+
+/// The gradation step alone (in place), over face neighbours of every leaf; returns the
+/// number of leaves changed. Exposed for tests.
+Index apply_gradation(const octree::Octree& octree, std::vector<Metric>& metrics, double rate);
+
+/// M grown by `distance` at rate `rate`: each size h_k of M along its own direction
+/// becomes h_k + rate · distance.
+Metric grow(const Metric& m, double rate, double distance);
+
+}  // namespace octometric::metric

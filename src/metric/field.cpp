@@ -1,0 +1,241 @@
+#include "metric/field.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/output_files.hpp"
+
+namespace octometric::metric {
+namespace {
+
+constexpr char kMagic[8] = {'O', 'M', 'F', 'I', 'E', 'L', 'D', '\0'};
+constexpr std::uint32_t kVersion = 1;
+constexpr size_t kHeaderBytes = 8 + 4 + 4 + 5 * 8 + 8;
+constexpr size_t kLeafBytes = 16 + 6 * 8;
+
+std::uint64_t fnv1a(const char* data, size_t n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= std::uint8_t(data[i]);
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+template <typename T>
+void put(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  out.append(b, sizeof(T));
+}
+
+template <typename T>
+T get(const std::string& in, size_t& at) {
+  T v;
+  std::memcpy(&v, in.data() + at, sizeof(T));
+  at += sizeof(T);
+  return v;
+}
+
+}  // namespace
+
+// Per leaf, ids of its 8 corners (bit 0 → +x, bit 1 → +y, bit 2 → +z) into `log`.
+struct MetricField::Corners {
+  std::vector<std::array<Index, 8>> ids;
+  std::vector<Packed> log;
+};
+
+MetricField::MetricField(octree::Frame frame, octree::LinearOctree tree,
+                         std::vector<Metric> metrics, double h_inf)
+    : frame_(frame),
+      tree_(std::move(tree)),
+      metrics_(std::move(metrics)),
+      h_inf_(h_inf),
+      outside_(Metric::identity_scaled(h_inf)),
+      corners_once_(std::make_unique<std::once_flag>()) {
+  if (metrics_.size() != size_t(tree_.size()))
+    throw InternalError("MetricField: " + std::to_string(metrics_.size()) + " metrics for " +
+                        std::to_string(tree_.size()) + " leaves");
+}
+
+MetricField::MetricField(MetricField&&) noexcept = default;
+MetricField::~MetricField() = default;
+
+const MetricField::Corners& MetricField::corners() const {
+  std::call_once(*corners_once_, [this] {
+    auto c = std::make_unique<Corners>();
+    const auto& leaves = tree_.leaves();
+    const std::ptrdiff_t n = std::ptrdiff_t(leaves.size());
+    struct Key {
+      std::uint32_t x, y, z;
+      auto operator<=>(const Key&) const = default;
+    };
+    auto corner = [&](const octree::Octant& o, int k) {
+      const std::uint32_t l = o.length();
+      return Key{o.x + ((k & 1) ? l : 0), o.y + ((k & 2) ? l : 0), o.z + ((k & 4) ? l : 0)};
+    };
+    std::vector<Key> keys;
+    keys.reserve(size_t(8 * n));
+    for (const auto& o : leaves)
+      for (int k = 0; k < 8; ++k) keys.push_back(corner(o, k));
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    std::vector<Packed> leaf_log(leaves.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) leaf_log[size_t(i)] = metrics_[size_t(i)].log_packed();
+    c->log.resize(keys.size());
+    const std::ptrdiff_t m = std::ptrdiff_t(keys.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t k = 0; k < m; ++k) {
+      // The distinct leaves around the corner: those holding the 8 unit cells at it.
+      const Key& key = keys[size_t(k)];
+      std::array<Index, 8> around;
+      int count = 0;
+      for (int d = 0; d < 8; ++d) {
+        const std::int64_t x = std::int64_t(key.x) - ((d & 1) ? 1 : 0);
+        const std::int64_t y = std::int64_t(key.y) - ((d & 2) ? 1 : 0);
+        const std::int64_t z = std::int64_t(key.z) - ((d & 4) ? 1 : 0);
+        if (x < 0 || y < 0 || z < 0 || x >= octree::kRootLength || y >= octree::kRootLength ||
+            z >= octree::kRootLength)
+          continue;
+        const Index leaf = tree_.find_leaf(std::uint32_t(x), std::uint32_t(y), std::uint32_t(z));
+        if (std::find(around.begin(), around.begin() + count, leaf) == around.begin() + count)
+          around[size_t(count++)] = leaf;
+      }
+      for (int a = 1; a < count; ++a)  // ascending: a fixed order of the sum
+        for (int b = a; b > 0 && around[size_t(b - 1)] > around[size_t(b)]; --b)
+          std::swap(around[size_t(b - 1)], around[size_t(b)]);
+      Packed mean{};
+      for (int a = 0; a < count; ++a)
+        for (int q = 0; q < 6; ++q)
+          mean[size_t(q)] += leaf_log[size_t(around[size_t(a)])][size_t(q)];
+      for (auto& v : mean) v /= double(count);
+      c->log[size_t(k)] = mean;
+    }
+    c->ids.resize(leaves.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      for (int k = 0; k < 8; ++k)
+        c->ids[size_t(i)][size_t(k)] =
+            Index(std::lower_bound(keys.begin(), keys.end(), corner(leaves[size_t(i)], k)) -
+                  keys.begin());
+    corners_ = std::move(c);
+  });
+  return *corners_;
+}
+
+Metric MetricField::metric_at(const Vec3& p, Interpolation how) const {
+  std::uint32_t x, y, z;
+  if (!frame_.to_index(p, x, y, z)) return outside_;
+  const Index leaf = tree_.find_leaf(x, y, z);
+  if (how == Interpolation::cell) return metrics_[size_t(leaf)];
+  const auto& c = corners();
+  const auto& o = tree_.leaf(leaf);
+  const Vec3 t =
+      ((p - frame_.origin) / frame_.unit() - Vec3(double(o.x), double(o.y), double(o.z))) /
+      double(o.length());
+  Packed s{};
+  for (int k = 0; k < 8; ++k) {
+    const double w = ((k & 1) ? t.x() : 1 - t.x()) * ((k & 2) ? t.y() : 1 - t.y()) *
+                     ((k & 4) ? t.z() : 1 - t.z());
+    const Packed& l = c.log[size_t(c.ids[size_t(leaf)][size_t(k)])];
+    for (int q = 0; q < 6; ++q) s[size_t(q)] += w * l[size_t(q)];
+  }
+  return Metric::exp(s);
+}
+
+double MetricField::size_at(const Vec3& p, Interpolation how) const {
+  return metric_at(p, how).h_min();
+}
+
+void MetricField::metrics_at(std::span<const Vec3> points, std::span<Metric> out,
+                             Interpolation how) const {
+  if (out.size() != points.size())
+    throw InternalError("MetricField::metrics_at: output size differs from the point count");
+  if (how == Interpolation::log_euclidean) corners();  // built once, before the threads
+  const std::ptrdiff_t n = std::ptrdiff_t(points.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) out[size_t(i)] = metric_at(points[size_t(i)], how);
+}
+
+void MetricField::save(const std::filesystem::path& path) const {
+  std::string buf;
+  const size_t n = metrics_.size();
+  buf.reserve(kHeaderBytes + n * kLeafBytes + 8);
+  buf.append(kMagic, 8);
+  put<std::uint32_t>(buf, kVersion);
+  put<std::uint32_t>(buf, 0);
+  for (int k = 0; k < 3; ++k) put<double>(buf, frame_.origin[k]);
+  put<double>(buf, frame_.root_size);
+  put<double>(buf, h_inf_);
+  put<std::uint64_t>(buf, n);
+  for (const auto& o : tree_.leaves()) {
+    put<std::uint32_t>(buf, o.x);
+    put<std::uint32_t>(buf, o.y);
+    put<std::uint32_t>(buf, o.z);
+    put<std::uint32_t>(buf, std::uint32_t(o.level));
+  }
+  for (const auto& m : metrics_)
+    for (const double v : m.m) put<double>(buf, v);
+  put<std::uint64_t>(buf, fnv1a(buf.data(), buf.size()));
+  write_file_atomically(
+      path, [&](std::ostream& out) { out.write(buf.data(), std::streamsize(buf.size())); });
+}
+
+MetricField MetricField::load(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw BadInput(name + ": cannot open metric field file");
+  const std::string buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (buf.size() < kHeaderBytes + 8 || std::memcmp(buf.data(), kMagic, 8) != 0)
+    throw BadInput(name + ": not an octometric metric field (.omf) file");
+  size_t at = 8;
+  const auto version = get<std::uint32_t>(buf, at);
+  if (version != kVersion)
+    throw BadInput(name + ": metric field format version " + std::to_string(version) +
+                   " (this build reads version " + std::to_string(kVersion) + ")");
+  at += 4;
+  octree::Frame frame;
+  for (int k = 0; k < 3; ++k) frame.origin[k] = get<double>(buf, at);
+  frame.root_size = get<double>(buf, at);
+  const double h_inf = get<double>(buf, at);
+  const auto n = get<std::uint64_t>(buf, at);
+  if (n > (buf.size() - kHeaderBytes - 8) / kLeafBytes ||
+      buf.size() != kHeaderBytes + n * kLeafBytes + 8)
+    throw BadInput(name + ": truncated or padded: " + std::to_string(buf.size()) + " bytes for " +
+                   std::to_string(n) + " leaves");
+  const size_t body = buf.size() - 8;
+  size_t digest_at = body;
+  if (get<std::uint64_t>(buf, digest_at) != fnv1a(buf.data(), body))
+    throw BadInput(name + ": checksum mismatch: the file is corrupted");
+  std::vector<octree::Octant> leaves(n);
+  for (auto& o : leaves) {
+    o.x = get<std::uint32_t>(buf, at);
+    o.y = get<std::uint32_t>(buf, at);
+    o.z = get<std::uint32_t>(buf, at);
+    const auto level = get<std::uint32_t>(buf, at);
+    if (level > std::uint32_t(octree::kMaxLevel))
+      throw BadInput(name + ": leaf level " + std::to_string(level) + " out of range");
+    o.level = std::int8_t(level);
+  }
+  std::vector<Metric> metrics(n);
+  for (auto& m : metrics)
+    for (auto& v : m.m) v = get<double>(buf, at);
+  if (!(frame.root_size > 0) || !(h_inf > 0))
+    throw BadInput(name + ": invalid frame or size at infinity");
+  octree::LinearOctree tree;
+  try {
+    tree = octree::LinearOctree(std::move(leaves));
+  } catch (const Error& e) {
+    throw BadInput(name + ": the leaves do not form an octree (" + e.what() + ")");
+  }
+  return MetricField(frame, std::move(tree), std::move(metrics), h_inf);
+}
+
+}  // namespace octometric::metric

@@ -1,0 +1,68 @@
+#pragma once
+// MetricField: the product's output — the octree and one metric per leaf — with point
+// queries and a binary file format (.omf).
+//
+// Queries (const, thread-safe):
+//  - metric_at(p, cell): the metric of the leaf containing p (Tchon: constant per cell);
+//  - metric_at(p, log_euclidean): trilinear in the leaf of log M at its 8 corners, a
+//    corner's log M being the mean over the leaves that touch it, then exp — continuous
+//    across leaves and SPD by construction; the corner table is built on first use;
+//  - size_at(p, ...): the smallest of the three sizes there (the isotropic size a
+//    simplex mesher would use);
+//  - batch versions over many points, in parallel;
+//  - points outside the root (or NaN) get I / h_inf².
+//
+// File: "OMFIELD\0", u32 version (1), u32 0, f64 origin x y z, f64 root size, f64 h_inf,
+// u64 leaf count n, n × (u32 x, u32 y, u32 z, u32 level), n × 6 f64 (the packed metric),
+// u64 FNV-1a digest of every preceding byte; little-endian. load() refuses a wrong magic,
+// an unknown version, a size that does not match n, a digest mismatch or an invalid
+// tree, with BadInput naming the file.
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <vector>
+
+#include "metric/tensor.hpp"
+#include "octree/frame.hpp"
+#include "octree/linear_octree.hpp"
+
+namespace octometric::metric {
+
+enum class Interpolation { cell, log_euclidean };
+
+class MetricField {
+ public:
+  MetricField(octree::Frame frame, octree::LinearOctree tree, std::vector<Metric> metrics,
+              double h_inf);
+  MetricField(MetricField&&) noexcept;
+  ~MetricField();
+
+  const octree::Frame& frame() const { return frame_; }
+  const octree::LinearOctree& tree() const { return tree_; }
+  const std::vector<Metric>& metrics() const { return metrics_; }
+  double h_inf() const { return h_inf_; }
+
+  Metric metric_at(const Vec3& p, Interpolation how = Interpolation::cell) const;
+  double size_at(const Vec3& p, Interpolation how = Interpolation::cell) const;
+  void metrics_at(std::span<const Vec3> points, std::span<Metric> out,
+                  Interpolation how = Interpolation::cell) const;
+
+  /// Written atomically (temporary file renamed into place).
+  void save(const std::filesystem::path& path) const;
+  static MetricField load(const std::filesystem::path& path);
+
+ private:
+  struct Corners;
+  const Corners& corners() const;
+
+  octree::Frame frame_;
+  octree::LinearOctree tree_;
+  std::vector<Metric> metrics_;
+  double h_inf_;
+  Metric outside_;
+  mutable std::unique_ptr<Corners> corners_;
+  mutable std::unique_ptr<std::once_flag> corners_once_;
+};
+
+}  // namespace octometric::metric

@@ -1,0 +1,134 @@
+#include "pipeline/run_metric.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/output_files.hpp"
+#include "core/stopwatch.hpp"
+#include "io/write_surface_vtp.hpp"
+
+namespace octometric::pipeline {
+
+MetricStage run_metric_stage(const SurfaceStage& surface, const OctreeStage& octree,
+                             const SkeletonStage& skeleton, const PipelineOptions& options,
+                             Summary& summary) {
+  Stopwatch watch;
+  const metric::SurfaceGeometry geometry{*octree.bvh, surface.split.mesh, surface.curvature};
+  metric::MetricReport report;
+  auto metrics = metric::build_metric(octree.octree, geometry, skeleton.skeleton.thickness,
+                                      options.metric, report);
+  double h_min = 1e300, h_max = 0, max_anisotropy = 1;
+  Index not_spd = 0;
+  for (size_t i = 0; i < metrics.size(); ++i) {
+    if (!metrics[i].is_spd()) {
+      ++not_spd;
+      continue;
+    }
+    if (octree.octree.cell_class[i] == octree::CellClass::exterior) continue;
+    const Vec3 h = metrics[i].sizes();
+    h_min = std::min(h_min, h[2]);
+    h_max = std::max(h_max, h[0]);
+    max_anisotropy = std::max(max_anisotropy, h[0] / h[2]);
+  }
+  MetricStage stage{metric::MetricField(octree.octree.frame, octree.octree.tree, std::move(metrics),
+                                        report.h_inf),
+                    report};
+  summary.set("metric.diffusion", metric::to_string(options.metric.diffusion));
+  summary.set("metric.gradation", options.metric.gradation);
+  summary.set("metric.cells_across", options.metric.cells_across);
+  summary.set("metric.h_min", h_min);
+  summary.set("metric.h_max", h_max);
+  summary.set("metric.h_inf", report.h_inf);
+  summary.set("metric.max_anisotropy", max_anisotropy);
+  summary.set("metric.spd_violations", report.spd_violations + not_spd);
+  summary.set("metric.graded", report.graded);
+  summary.set("metric.solver_iterations", report.solve.iterations);
+  summary.set("metric.solver_residual", report.solve.residual);
+  summary.set("timing.metric_boundary_s", report.boundary_s);
+  summary.set("timing.metric_diffusion_s", report.diffusion_s);
+  summary.set("timing.metric_gradation_s", report.gradation_s);
+  summary.set("timing.metric_s", watch.seconds());
+  log_line("metric", "sizes " + std::to_string(h_min) + " .. " + std::to_string(h_max) +
+                         " in the solid, anisotropy up to " + std::to_string(max_anisotropy) +
+                         ", " + std::to_string(report.spd_violations + not_spd) +
+                         " SPD violations (" + metric::to_string(options.metric.diffusion) + ")");
+  return stage;
+}
+
+void write_metric_vtu(const std::filesystem::path& path, const octree::Octree& octree,
+                      const skeleton::Skeleton& skeleton, const metric::MetricField& field) {
+  const auto& metrics = field.metrics();
+  const size_t n = metrics.size();
+  io::CellField tensors{"metric", 9, std::vector<double>(9 * n), false};
+  io::CellField h1{"h1", 1, std::vector<double>(n), false},
+      h2{"h2", 1, std::vector<double>(n), false}, h3{"h3", 1, std::vector<double>(n), false},
+      aniso{"anisotropy", 1, std::vector<double>(n), false};
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) {
+    metrics[size_t(i)].to_tensor9(&tensors.values[9 * size_t(i)]);
+    const Vec3 h = metrics[size_t(i)].sizes();
+    h1.values[size_t(i)] = h[0];
+    h2.values[size_t(i)] = h[1];
+    h3.values[size_t(i)] = h[2];
+    aniso.values[size_t(i)] = h[0] / h[2];
+  }
+  auto fields = octree_fields(octree);
+  for (auto& f : skeleton_fields(skeleton)) fields.push_back(std::move(f));
+  for (auto* f : {&tensors, &h1, &h2, &h3, &aniso}) fields.push_back(std::move(*f));
+  io::write_octree_vtu(path, octree.frame, octree.tree, fields);
+}
+
+void run_command(const std::filesystem::path& input, const std::filesystem::path& out_dir,
+                 const PipelineOptions& options) {
+  Summary summary;
+  Stopwatch total;
+  const SurfaceStage surface = read_and_run_surface(input, options, summary);
+  const OctreeStage octree = run_octree_stage(surface, options, summary);
+  const SkeletonStage skel = run_skeleton_stage(octree, options, summary);
+  const MetricStage metric = run_metric_stage(surface, octree, skel, options, summary);
+  OutputDirectory out(out_dir);
+  out.create();
+  Stopwatch watch;
+  metric.field.save(out.file("field.omf"));
+  write_metric_vtu(out.file("metric.vtu"), octree.octree, skel.skeleton, metric.field);
+  io::write_surface_vtp(out.file("surface.vtp"), surface.surface, surface.split, surface.curvature);
+  write_skeleton_vtu(out.file("skeleton.vtu"), octree.octree, skel.skeleton);
+  finish_command(out, summary, input, total, watch);
+}
+
+void query_command(const std::filesystem::path& field_path, std::istream& points,
+                   const std::string& source, metric::Interpolation how, std::ostream& out) {
+  const metric::MetricField field = metric::MetricField::load(field_path);
+  std::vector<Vec3> p;
+  std::string line;
+  for (size_t number = 1; std::getline(points, line); ++number) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream s(line);
+    double x, y, z;
+    std::string rest;
+    if (!(s >> x >> y >> z) || (s >> rest))
+      throw BadInput(source + ":" + std::to_string(number) +
+                     ": expected three numbers `x y z`, got '" + line.substr(0, 60) + "'");
+    p.emplace_back(x, y, z);
+  }
+  std::vector<metric::Metric> m(p.size());
+  field.metrics_at(p, m, how);
+  char buf[400];
+  out << "# x y z m_xx m_yy m_zz m_xy m_yz m_xz h1 h2 h3\n";
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec3 h = m[i].sizes();
+    std::snprintf(buf, sizeof buf,
+                  "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                  p[i].x(), p[i].y(), p[i].z(), m[i].m[0], m[i].m[1], m[i].m[2], m[i].m[3],
+                  m[i].m[4], m[i].m[5], h[0], h[1], h[2]);
+    out << buf;
+  }
+}
+
+}  // namespace octometric::pipeline
