@@ -15,12 +15,15 @@ namespace {
 
 // Fixed-size blocks summed in block order: the same bits for any thread count.
 constexpr std::ptrdiff_t kBlock = 4096;
+// Below this many rows the loops run on one thread: an iteration is then a few
+// milliseconds, and on a loaded machine every barrier can cost a scheduler time slice.
+constexpr std::ptrdiff_t kParallelRows = std::ptrdiff_t(1) << 19;
 
 template <typename F>
 double block_sum(std::ptrdiff_t n, F&& term) {
   const std::ptrdiff_t blocks = (n + kBlock - 1) / kBlock;
   std::vector<double> partial(size_t(blocks), 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelRows)
   for (std::ptrdiff_t b = 0; b < blocks; ++b) {
     double s = 0;
     for (std::ptrdiff_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) s += term(i);
@@ -35,7 +38,7 @@ double block_sum(std::ptrdiff_t n, F&& term) {
 void residual_of(const Laplacian& a, const Eigen::VectorXd& b, const Eigen::VectorXd& u,
                  Eigen::VectorXd& r) {
   const std::ptrdiff_t rows = a.rows;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (rows >= kParallelRows)
   for (std::ptrdiff_t i = 0; i < rows; ++i) {
     double sum = b[i] - a.diagonal[size_t(i)] * u[i];
     for (auto e = a.offsets[size_t(i)]; e < a.offsets[size_t(i) + 1]; ++e)
@@ -96,7 +99,7 @@ Laplacian assemble_laplacian(const octree::Octree& octree, const CellGraph& grap
 Eigen::VectorXd laplacian_rhs(const Laplacian& a, const std::vector<double>& value) {
   Eigen::VectorXd b(a.rows);
   const std::ptrdiff_t rows = a.rows;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (rows >= kParallelRows)
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     double sum = 0;
     for (auto e = a.fixed_offsets[size_t(r)]; e < a.fixed_offsets[size_t(r) + 1]; ++e)
@@ -198,7 +201,7 @@ void LaplacianSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& u,
   p = z;
   double rz = block_sum(n, [&](std::ptrdiff_t i) { return r[i] * z[i]; });
   while (report.residual > tolerance && report.iterations < max_iterations) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelRows)
     for (std::ptrdiff_t i = 0; i < n; ++i) {  // q = A p
       double sum = a.diagonal[size_t(i)] * p[i];
       for (auto e = a.offsets[size_t(i)]; e < a.offsets[size_t(i) + 1]; ++e)
@@ -208,7 +211,7 @@ void LaplacianSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& u,
     const double pq = block_sum(n, [&](std::ptrdiff_t i) { return p[i] * q[i]; });
     if (!(pq > 0)) break;  // p = 0: converged to rounding
     const double alpha = rz / pq;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelRows)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       u[i] += alpha * p[i];
       r[i] -= alpha * q[i];
@@ -220,7 +223,7 @@ void LaplacianSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& u,
     const double rz_next = block_sum(n, [&](std::ptrdiff_t i) { return r[i] * z[i]; });
     const double beta = rz_next / rz;
     rz = rz_next;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelRows)
     for (std::ptrdiff_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
   }
   // The recurrence's r drifts from b − Au by rounding: report the true residual.
@@ -245,7 +248,7 @@ void iterate_laplacian(const Laplacian& a, const Eigen::VectorXd& b, Eigen::Vect
     measure(a, b, r, scale, report);
     if (report.residual <= tolerance || report.iterations >= max_sweeps) break;
       // Eq. 2: u_i += Σ_j (u_j − u_i) / l_ij / Σ_j 1 / l_ij, i.e. u += D⁻¹ (b − A u).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (rows >= kParallelRows)
     for (std::ptrdiff_t i = 0; i < rows; ++i) u[i] += r[i] / a.diagonal[size_t(i)];
     ++report.iterations;
   }

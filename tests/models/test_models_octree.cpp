@@ -2,7 +2,8 @@
 // count, level histogram, class counts, skeleton counts and median thickness match the
 // figures stored in octree_expected.json (written only by tools/bless_models.py),
 // within the file's tolerances; τ is positive and finite on every interior and
-// boundary leaf and no larger than the bounding-box diagonal.
+// boundary leaf and no larger than the bounding-box diagonal; the metric field is SPD on
+// every leaf with either diffusion scheme.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -11,6 +12,7 @@
 
 #include "core/log.hpp"
 #include "io/read_surface.hpp"
+#include "metric/build_metric.hpp"
 #include "pipeline/run_octree.hpp"
 #include "pipeline/run_skeleton.hpp"
 
@@ -70,6 +72,20 @@ TEST_CASE("every shared model builds its stored octree and skeleton") {
         FAIL_CHECK("leaf " << i << ": τ = " << tau[i]);
         break;
       }
+    }
+
+    // The metric: SPD on every leaf, with either diffusion scheme.
+    const metric::SurfaceGeometry geometry{*stage.bvh, surface.split.mesh, surface.curvature};
+    for (auto d : {metric::Diffusion::log_euclidean, metric::Diffusion::euclidean}) {
+      options.metric.diffusion = d;
+      metric::MetricReport report;
+      const auto metrics =
+          metric::build_metric(stage.octree, geometry, tau, options.metric, report);
+      INFO(metric::to_string(d));
+      CHECK(report.spd_violations == 0);
+      Index not_spd = 0;
+      for (const auto& m : metrics) not_spd += !m.is_spd();
+      CHECK(not_spd == 0);
     }
   }
 }
