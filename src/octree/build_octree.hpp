@@ -60,9 +60,11 @@ struct OctreeReport {
 };
 
 /// Bytes per leaf assumed by the default leaf budget: the whole pipeline's per-leaf
-/// storage (octant 16 B, classes and flags, δ, τ, the 6-component metric and its diffusion
-/// system, neighbour lists) with headroom for transient copies during refinement.
-constexpr double kBytesPerLeaf = 256;
+/// storage (octant 16 B, classes and flags, δ, τ, the 6-component metric, the cell graph
+/// and the diffusion systems with their incomplete Cholesky factors). Measured: the
+/// skeleton stage alone peaks at 353 B per leaf on the 7.9M-leaf benchmark torus
+/// (doc/benchmarks.md), hence 512 with headroom for the metric stage.
+constexpr double kBytesPerLeaf = 512;
 
 /// The leaf budget in force: options.max_leaves, or, when 0, half the physical memory
 /// divided by kBytesPerLeaf (2^24 leaves if the memory is unknown); at most 2^31 − 1

@@ -4,3 +4,5 @@ target_link_libraries(bench_surface PRIVATE octometric::octometric ${VTK_LIBRARI
                                             octometric_warnings)
 add_executable(bench_octree bench_octree.cpp)
 target_link_libraries(bench_octree PRIVATE octometric::octometric octometric_warnings)
+add_executable(bench_skeleton bench_skeleton.cpp)
+target_link_libraries(bench_skeleton PRIVATE octometric::octometric octometric_warnings)
