@@ -27,6 +27,7 @@ endforeach()
 add_subdirectory(apps)
 add_subdirectory(models)
 add_subdirectory(install)
+add_subdirectory(paraview)
 
 # The io tests read the written VTK files back with VTK's own readers.
 if(TARGET test_io)

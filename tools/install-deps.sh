@@ -11,9 +11,18 @@ done
 if ((${#missing[@]} == 0)); then
   exit 0
 fi
-echo "install-deps: installing ${missing[*]}" >&2
+# tools/paraview-check.sh installs python3-paraview, which conflicts with python3-vtk9
+# (a dependency of libvtk9-dev), so that removed libvtk9-dev. apt will not undo that on
+# its own ("pkgProblemResolver::Resolve generated breaks"): ask it to remove
+# python3-paraview in the same transaction (`pkg-`), and the ParaView test skips again.
+removals=()
+if [[ " ${missing[*]} " == *" libvtk9-dev "* ]] &&
+   dpkg-query -W -f='${Status}' python3-paraview 2>/dev/null | grep -q "install ok installed"; then
+  removals+=(python3-paraview-)
+fi
+echo "install-deps: installing ${missing[*]}${removals[*]:+ (removing python3-paraview)}" >&2
 sudo=""
 if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" "${removals[@]}" >/dev/null
