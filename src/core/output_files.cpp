@@ -13,8 +13,14 @@ namespace octometric {
 
 std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
-  auto name = "." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "." +
-              std::to_string(counter++);
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on
+  // `"." + std::string&&` in optimised builds.
+  std::string name(".");
+  name += path.filename().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  name += '.';
+  name += std::to_string(counter++);
   return path.parent_path() / name;
 }
 
