@@ -20,7 +20,7 @@ function(octometric_stage_tests stage)
                        PROPERTIES LABELS "${stage}" SKIP_RETURN_CODE 77)
 endfunction()
 
-foreach(stage core shapes surface curvature spatial octree skeleton metric hexmesh io pipeline)
+foreach(stage core shapes surface curvature spatial octree skeleton metric sizing hexmesh tetmesh io pipeline)
   octometric_stage_tests(${stage})
 endforeach()
 
