@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <queue>
 #include <utility>
@@ -126,8 +127,9 @@ std::int64_t grade_sizes(const octree::detail::Adjacency& faces, const std::vect
 }  // namespace
 
 Index apply_gradation(const octree::Octree& octree, std::vector<Metric>& metrics, double rate,
-                      GradationReport* report) {
+                      GradationReport* report, std::vector<char>* smallest_lowered) {
   GradationReport r;
+  if (smallest_lowered) smallest_lowered->assign(metrics.size(), 0);
   if (!(rate > 0)) {
     if (report) *report = r;
     return 0;
@@ -171,9 +173,38 @@ Index apply_gradation(const octree::Octree& octree, std::vector<Metric>& metrics
   }
   r.changed = Index(std::count(changed.begin(), changed.end(), 1));
   r.updates = r.changed;
+  if (smallest_lowered) *smallest_lowered = std::move(lowered[2]);
   if (report) *report = r;
   return r.changed;
 }
+
+namespace {
+
+// Interior leaves (not fixed) take the label of the nearest fixed leaf of the solid,
+// breadth-first over the cell graph from every fixed node in node order.
+void label_interior(const skeleton::CellGraph& graph, const std::vector<char>& fixed,
+                    std::vector<Provenance>& label) {
+  const Index n = graph.size();
+  std::vector<char> seen(size_t(n), 0);
+  std::vector<Index> queue;
+  queue.reserve(size_t(n));
+  for (Index v = 0; v < n; ++v)
+    if (fixed[size_t(graph.leaf[size_t(v)])]) {
+      seen[size_t(v)] = 1;
+      queue.push_back(v);
+    }
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const Index v = queue[head];
+    for (const Index w : graph.of(v)) {
+      if (seen[size_t(w)]) continue;
+      seen[size_t(w)] = 1;
+      label[size_t(graph.leaf[size_t(w)])] = label[size_t(graph.leaf[size_t(v)])];
+      queue.push_back(w);
+    }
+  }
+}
+
+}  // namespace
 
 Index diffuse_metrics(const octree::Octree& octree, const skeleton::CellGraph& graph,
                       std::vector<Metric>& metrics, const std::vector<char>& fixed_leaf,
@@ -228,7 +259,9 @@ Index diffuse_metrics(const octree::Octree& octree, const skeleton::CellGraph& g
 
 std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeometry& surface,
                                  const std::vector<double>& thickness, const Options& options,
-                                 MetricReport& report, const skeleton::CellGraph* graph) {
+                                 MetricReport& report, const skeleton::CellGraph* graph,
+                                 std::span<const SizeSource> sources,
+                                 std::vector<Provenance>* provenance_out) {
   options.validate();
   report = {};
   const auto& tree = octree.tree;
@@ -236,6 +269,7 @@ std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeom
   const double diagonal = bounding_box(surface.bvh.mesh().V).diagonal();
   report.h_inf = options.h_inf > 0 ? options.h_inf : diagonal;
   std::vector<Metric> metrics(size_t(leaves), Metric::identity_scaled(report.h_inf));
+  std::vector<Provenance> provenance(size_t(leaves), Provenance::exterior);
 
   // 1. Boundary leaves.
   Stopwatch watch;
@@ -245,6 +279,10 @@ std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeom
     const auto frame = surface_frame(surface, octree.frame.cell_centre(tree.leaf(Index(i))));
     metrics[size_t(i)] =
         boundary_metric(frame, thickness[size_t(i)], options, octree.h_min, octree.h_max);
+    const double h_tau = thickness[size_t(i)] / options.cells_across;
+    const double h_kappa = std::abs(frame.k1) > 0 ? options.curvature_angle / std::abs(frame.k1)
+                                                  : std::numeric_limits<double>::infinity();
+    provenance[size_t(i)] = h_tau <= h_kappa ? Provenance::thickness : Provenance::curvature;
   }
   for (const auto c : octree.cell_class) {
     if (c == octree::CellClass::boundary) ++report.boundary;
@@ -269,11 +307,51 @@ std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeom
       diffuse_metrics(octree, *graph, metrics, fixed, options.diffusion, options.solver_tolerance,
                       octree.h_min, std::max(octree.h_max, report.h_inf), report.solve);
   report.diffusion_s = watch.seconds();
+  label_interior(*graph, fixed, provenance);
+#pragma omp parallel for schedule(static) if (leaves >= 65536)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(leaves); ++i) {
+    if (octree.cell_class[size_t(i)] == octree::CellClass::exterior) continue;
+    const double h3 = metrics[size_t(i)].h_min();
+    if (h3 <= octree.h_min * (1 + 1e-9) || h3 >= octree.h_max * (1 - 1e-9))
+      provenance[size_t(i)] = Provenance::clamp;
+  }
 
-  // 3. Gradation.
+  // 3. Other size sources: M ∩ I/s², the smallest source winning (the first on ties).
+  for (const auto& source : sources)
+    OM_ASSERT(source.size.size() == size_t(leaves), "a size source of another tree");
+  if (!sources.empty()) {
+    std::vector<char> lowered(size_t(leaves), 0);
+#pragma omp parallel for schedule(static) if (leaves >= 65536)
+    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(leaves); ++i) {
+      if (octree.cell_class[size_t(i)] == octree::CellClass::exterior) continue;
+      double s = std::numeric_limits<double>::infinity();
+      Provenance label = Provenance::unknown;
+      for (const auto& source : sources)
+        if (source.size[size_t(i)] < s) {
+          s = source.size[size_t(i)];
+          label = source.provenance;
+        }
+      Metric& m = metrics[size_t(i)];
+      if (!(s > 0) || !(s < m.h_min())) continue;
+      const auto e = m.eigen();
+      Vec3 h;
+      for (int k = 0; k < 3; ++k) h[k] = std::min(1 / std::sqrt(e.values[k]), s);
+      m = Metric::from_sizes(e.vectors, h);
+      provenance[size_t(i)] = label;
+      lowered[size_t(i)] = 1;
+    }
+    report.lowered_by_sources = Index(std::count(lowered.begin(), lowered.end(), 1));
+  }
+
+  // 4. Gradation.
   watch.restart();
-  report.graded = apply_gradation(octree, metrics, options.gradation);
+  std::vector<char> graded;
+  report.graded = apply_gradation(octree, metrics, options.gradation, nullptr, &graded);
+  for (Index i = 0; i < leaves; ++i)
+    if (graded[size_t(i)]) provenance[size_t(i)] = Provenance::gradation;
   report.gradation_s = watch.seconds();
+  for (const auto p : provenance) ++report.provenance[size_t(p)];
+  if (provenance_out) *provenance_out = std::move(provenance);
   return metrics;
 }
 

@@ -8,17 +8,29 @@
 //     values: the six components (euclidean) or the six components of log M
 //     (log-euclidean), one Laplacian, one factorisation, six right-hand sides;
 //  3. exterior leaves: I / h_inf²;
-//  4. gradation (beyond the paper, when metric.gradation = r > 0): along each of its own
+//  4. other size sources (src/sizing: Zhu's size functions, Quadros's source points), each
+//     an isotropic size per leaf, intersected with the metric: M ∩ I/s² keeps M's axes
+//     and takes min(h_k, s) as its sizes (for an isotropic M, the minimum of the sizes);
+//  5. gradation (beyond the paper, when metric.gradation = r > 0): along each of its own
 //     principal axes e, no leaf may ask for a size larger than a face neighbour's size
 //     along e plus r·l (l the distance between their centres) — sizes shrink, axes stay,
 //     so the anisotropy's orientation is kept. One front from the smallest sizes out (a
 //     priority queue on the smallest size), a leaf re-entering it only when it shrank.
+// Provenance (metric/provenance.hpp), per leaf, of its smallest size: at a boundary leaf,
+// thickness or curvature, whichever of h_τ and h_κ1 is smaller; an interior leaf takes
+// the label of the nearest boundary leaf (breadth-first over the cell graph, ties to the
+// lower leaf id), whose value its diffused metric carries; a smallest size at h_min or
+// h_max is clamp; a source that lowers it gives its own label; gradation, when its front
+// lowers it; exterior leaves are exterior.
 // Deterministic: the result does not depend on thread count or triangle order.
+#include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "curvature/vertex_curvature.hpp"
 #include "metric/options.hpp"
+#include "metric/provenance.hpp"
 #include "metric/tensor.hpp"
 #include "octree/build_octree.hpp"
 #include "skeleton/cell_graph.hpp"
@@ -38,8 +50,10 @@ struct SurfaceGeometry {
 
 struct MetricReport {
   Index boundary = 0, interior = 0, exterior = 0;
-  Index spd_violations = 0;  ///< diffused metrics that came out not SPD (then repaired)
-  Index graded = 0;          ///< leaves whose metric gradation changed
+  Index spd_violations = 0;      ///< diffused metrics that came out not SPD (then repaired)
+  Index graded = 0;              ///< leaves whose metric gradation changed
+  Index lowered_by_sources = 0;  ///< leaves whose smallest size a size source lowered
+  std::array<Index, kProvenanceCount> provenance{};  ///< leaves per label
   double h_inf = 0;
   skeleton::SolveReport solve;  ///< the worst of the six solves
   double boundary_s = 0, diffusion_s = 0, gradation_s = 0;
@@ -71,11 +85,22 @@ Index diffuse_metrics(const octree::Octree& octree, const skeleton::CellGraph& g
                       Diffusion diffusion, double tolerance, double h_min, double h_max,
                       skeleton::SolveReport& worst);
 
+/// An isotropic size field from another source (src/sizing): one size per leaf, +∞ where
+/// it asks for nothing; only the solid's leaves are read.
+struct SizeSource {
+  Provenance provenance = Provenance::unknown;
+  std::vector<double> size;
+};
+
 /// Per-leaf metrics of `octree` from the thickness per leaf (skeleton stage). `graph`, the
 /// skeleton stage's cell graph of the same tree, saves building it again (null: built).
+/// `sources` are intersected before gradation; `provenance`, when given, receives the
+/// label of each leaf.
 std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeometry& surface,
                                  const std::vector<double>& thickness, const Options& options,
-                                 MetricReport& report, const skeleton::CellGraph* graph = nullptr);
+                                 MetricReport& report, const skeleton::CellGraph* graph = nullptr,
+                                 std::span<const SizeSource> sources = {},
+                                 std::vector<Provenance>* provenance = nullptr);
 
 /// What the gradation front did: leaves changed, leaves taken off the queue, neighbour
 /// tests and shrunk metrics (updates).
@@ -91,8 +116,10 @@ inline constexpr double kGradationSlack = 1e-9;
 /// The gradation step alone (in place): afterwards every leaf j and face neighbour i
 /// satisfy h_j(e) ≤ (h_i(e) + rate · |c_j − c_i|)(1 + kGradationSlack) along each principal
 /// axis e of M_j, h(e) = (eᵀ M e)^(-1/2). Returns the number of leaves changed. Exposed
-/// for tests and benchmarks.
+/// for tests and benchmarks. `smallest_lowered`, when given, flags per leaf whether its
+/// smallest size went down.
 Index apply_gradation(const octree::Octree& octree, std::vector<Metric>& metrics, double rate,
-                      GradationReport* report = nullptr);
+                      GradationReport* report = nullptr,
+                      std::vector<char>* smallest_lowered = nullptr);
 
 }  // namespace octometric::metric

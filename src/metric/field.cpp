@@ -15,7 +15,7 @@ namespace octometric::metric {
 namespace {
 
 constexpr char kMagic[8] = {'O', 'M', 'F', 'I', 'E', 'L', 'D', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 1: without provenance, still read
 constexpr size_t kHeaderBytes = 8 + 4 + 4 + 5 * 8 + 8;
 constexpr size_t kLeafBytes = 16 + 6 * 8;
 
@@ -52,16 +52,22 @@ struct MetricField::Corners {
 };
 
 MetricField::MetricField(octree::Frame frame, octree::LinearOctree tree,
-                         std::vector<Metric> metrics, double h_inf)
+                         std::vector<Metric> metrics, double h_inf,
+                         std::vector<Provenance> provenance)
     : frame_(frame),
       tree_(std::move(tree)),
       metrics_(std::move(metrics)),
+      provenance_(std::move(provenance)),
       h_inf_(h_inf),
       outside_(Metric::identity_scaled(h_inf)),
       corners_once_(std::make_unique<std::once_flag>()) {
   if (metrics_.size() != size_t(tree_.size()))
     throw InternalError("MetricField: " + std::to_string(metrics_.size()) + " metrics for " +
                         std::to_string(tree_.size()) + " leaves");
+  if (provenance_.empty()) provenance_.assign(metrics_.size(), Provenance::unknown);
+  if (provenance_.size() != metrics_.size())
+    throw InternalError("MetricField: " + std::to_string(provenance_.size()) +
+                        " provenance labels for " + std::to_string(metrics_.size()) + " leaves");
   locator_ = octree::LeafLocator(tree_);
 }
 
@@ -202,6 +208,12 @@ double MetricField::size_at(const Vec3& p, Interpolation how) const {
   return metric_at(p, how).h_min();
 }
 
+Provenance MetricField::provenance_at(const Vec3& p) const {
+  std::uint32_t x, y, z;
+  if (!frame_.to_index(p, x, y, z)) return Provenance::exterior;
+  return provenance_[size_t(locator_.find(tree_, x, y, z))];
+}
+
 void MetricField::metrics_at(std::span<const Vec3> points, std::span<Metric> out,
                              Interpolation how) const {
   if (out.size() != points.size())
@@ -215,7 +227,7 @@ void MetricField::metrics_at(std::span<const Vec3> points, std::span<Metric> out
 void MetricField::save(const std::filesystem::path& path) const {
   std::string buf;
   const size_t n = metrics_.size();
-  buf.reserve(kHeaderBytes + n * kLeafBytes + 8);
+  buf.reserve(kHeaderBytes + n * (kLeafBytes + 1) + 8);
   buf.append(kMagic, 8);
   put<std::uint32_t>(buf, kVersion);
   put<std::uint32_t>(buf, 0);
@@ -231,6 +243,7 @@ void MetricField::save(const std::filesystem::path& path) const {
   }
   for (const auto& m : metrics_)
     for (const double v : m.m) put<double>(buf, v);
+  for (const auto p : provenance_) put<std::uint8_t>(buf, std::uint8_t(p));
   put<std::uint64_t>(buf, fnv1a(buf.data(), buf.size()));
   write_file_atomically(
       path, [&](std::ostream& out) { out.write(buf.data(), std::streamsize(buf.size())); });
@@ -245,7 +258,7 @@ MetricField MetricField::load(const std::filesystem::path& path) {
     throw BadInput(name + ": not an octometric metric field (.omf) file");
   size_t at = 8;
   const auto version = get<std::uint32_t>(buf, at);
-  if (version != kVersion)
+  if (version != 1 && version != kVersion)
     throw BadInput(name + ": metric field format version " + std::to_string(version) +
                    " (this build reads version " + std::to_string(kVersion) + ")");
   at += 4;
@@ -254,8 +267,9 @@ MetricField MetricField::load(const std::filesystem::path& path) {
   frame.root_size = get<double>(buf, at);
   const double h_inf = get<double>(buf, at);
   const auto n = get<std::uint64_t>(buf, at);
-  if (n > (buf.size() - kHeaderBytes - 8) / kLeafBytes ||
-      buf.size() != kHeaderBytes + n * kLeafBytes + 8)
+  const size_t leaf_bytes = kLeafBytes + (version >= 2 ? 1 : 0);
+  if (n > (buf.size() - kHeaderBytes - 8) / leaf_bytes ||
+      buf.size() != kHeaderBytes + n * leaf_bytes + 8)
     throw BadInput(name + ": truncated or padded: " + std::to_string(buf.size()) + " bytes for " +
                    std::to_string(n) + " leaves");
   const size_t body = buf.size() - 8;
@@ -275,6 +289,14 @@ MetricField MetricField::load(const std::filesystem::path& path) {
   std::vector<Metric> metrics(n);
   for (auto& m : metrics)
     for (auto& v : m.m) v = get<double>(buf, at);
+  std::vector<Provenance> provenance(n, Provenance::unknown);
+  if (version >= 2)
+    for (auto& p : provenance) {
+      const auto v = get<std::uint8_t>(buf, at);
+      if (v >= kProvenanceCount && v != std::uint8_t(Provenance::unknown))
+        throw BadInput(name + ": provenance label " + std::to_string(v) + " out of range");
+      p = Provenance(v);
+    }
   if (!(frame.root_size > 0) || !(h_inf > 0))
     throw BadInput(name + ": invalid frame or size at infinity");
   octree::LinearOctree tree;
@@ -283,7 +305,7 @@ MetricField MetricField::load(const std::filesystem::path& path) {
   } catch (const Error& e) {
     throw BadInput(name + ": the leaves do not form an octree (" + e.what() + ")");
   }
-  return MetricField(frame, std::move(tree), std::move(metrics), h_inf);
+  return MetricField(frame, std::move(tree), std::move(metrics), h_inf, std::move(provenance));
 }
 
 }  // namespace octometric::metric

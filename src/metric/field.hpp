@@ -12,12 +12,15 @@
 //    the corner table is built on first use;
 //  - size_at(p, ...): the smallest of the three sizes there (the isotropic size a
 //    simplex mesher would use);
+//  - provenance_at(p): which source set the size of the leaf containing p
+//    (metric/provenance.hpp; exterior outside the root, unknown for a version-1 file);
 //  - batch versions over many points, in parallel;
 //  - points outside the root (or NaN) get I / h_inf².
 //
-// File: "OMFIELD\0", u32 version (1), u32 0, f64 origin x y z, f64 root size, f64 h_inf,
+// File: "OMFIELD\0", u32 version (2), u32 0, f64 origin x y z, f64 root size, f64 h_inf,
 // u64 leaf count n, n × (u32 x, u32 y, u32 z, u32 level), n × 6 f64 (the packed metric),
-// u64 FNV-1a digest of every preceding byte; little-endian. load() refuses a wrong magic,
+// n × u8 provenance, u64 FNV-1a digest of every preceding byte; little-endian. Version 1
+// (no provenance) is still read, its provenance unknown. load() refuses a wrong magic,
 // an unknown version, a size that does not match n, a digest mismatch or an invalid
 // tree, with BadInput naming the file.
 #include <filesystem>
@@ -26,6 +29,7 @@
 #include <span>
 #include <vector>
 
+#include "metric/provenance.hpp"
 #include "metric/tensor.hpp"
 #include "octree/frame.hpp"
 #include "octree/leaf_locator.hpp"
@@ -37,8 +41,9 @@ enum class Interpolation { cell, log_euclidean };
 
 class MetricField {
  public:
+  /// `provenance`: one per leaf, or empty (all unknown).
   MetricField(octree::Frame frame, octree::LinearOctree tree, std::vector<Metric> metrics,
-              double h_inf);
+              double h_inf, std::vector<Provenance> provenance = {});
   MetricField(MetricField&&) noexcept;
   ~MetricField();
 
@@ -46,9 +51,11 @@ class MetricField {
   const octree::LinearOctree& tree() const { return tree_; }
   const std::vector<Metric>& metrics() const { return metrics_; }
   double h_inf() const { return h_inf_; }
+  const std::vector<Provenance>& provenance() const { return provenance_; }
 
   Metric metric_at(const Vec3& p, Interpolation how = Interpolation::cell) const;
   double size_at(const Vec3& p, Interpolation how = Interpolation::cell) const;
+  Provenance provenance_at(const Vec3& p) const;
   void metrics_at(std::span<const Vec3> points, std::span<Metric> out,
                   Interpolation how = Interpolation::cell) const;
 
@@ -64,6 +71,7 @@ class MetricField {
   octree::LinearOctree tree_;
   octree::LeafLocator locator_;  ///< over tree_'s leaves
   std::vector<Metric> metrics_;
+  std::vector<Provenance> provenance_;  ///< per leaf (unknown when not recorded)
   double h_inf_;
   Metric outside_;
   mutable std::unique_ptr<Corners> corners_;

@@ -22,8 +22,10 @@ MetricStage run_metric_stage(const SurfaceStage& surface, const OctreeStage& oct
   Stopwatch watch;
   const metric::SurfaceGeometry geometry{*octree.bvh, surface.split.mesh, surface.curvature};
   metric::MetricReport report;
-  auto metrics = metric::build_metric(octree.octree, geometry, skeleton.skeleton.thickness,
-                                      options.metric, report, &skeleton.skeleton.graph);
+  std::vector<metric::Provenance> provenance;
+  auto metrics =
+      metric::build_metric(octree.octree, geometry, skeleton.skeleton.thickness, options.metric,
+                           report, &skeleton.skeleton.graph, {}, &provenance);
   double h_min = 1e300, h_max = 0, max_anisotropy = 1;
   Index not_spd = 0;
   for (size_t i = 0; i < metrics.size(); ++i) {
@@ -38,8 +40,12 @@ MetricStage run_metric_stage(const SurfaceStage& surface, const OctreeStage& oct
     max_anisotropy = std::max(max_anisotropy, h[0] / h[2]);
   }
   MetricStage stage{metric::MetricField(octree.octree.frame, octree.octree.tree, std::move(metrics),
-                                        report.h_inf),
+                                        report.h_inf, std::move(provenance)),
                     report};
+  for (int k = 0; k < metric::kProvenanceCount; ++k)
+    summary.set("metric.provenance." + std::string(metric::to_string(metric::Provenance(k))),
+                report.provenance[size_t(k)]);
+  summary.set("metric.lowered_by_sources", report.lowered_by_sources);
   summary.set("metric.diffusion", metric::to_string(options.metric.diffusion));
   summary.set("metric.gradation", options.metric.gradation);
   summary.set("metric.cells_across", options.metric.cells_across);
@@ -69,7 +75,8 @@ void write_metric_vtu(const std::filesystem::path& path, const octree::Octree& o
   io::CellField tensors{"metric", 9, std::vector<double>(9 * n), false};
   io::CellField h1{"h1", 1, std::vector<double>(n), false},
       h2{"h2", 1, std::vector<double>(n), false}, h3{"h3", 1, std::vector<double>(n), false},
-      aniso{"anisotropy", 1, std::vector<double>(n), false};
+      aniso{"anisotropy", 1, std::vector<double>(n), false},
+      source{"provenance", 1, std::vector<double>(n), true};
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) {
     metrics[size_t(i)].to_tensor9(&tensors.values[9 * size_t(i)]);
@@ -78,10 +85,11 @@ void write_metric_vtu(const std::filesystem::path& path, const octree::Octree& o
     h2.values[size_t(i)] = h[1];
     h3.values[size_t(i)] = h[2];
     aniso.values[size_t(i)] = h[0] / h[2];
+    source.values[size_t(i)] = double(field.provenance()[size_t(i)]);
   }
   auto fields = octree_fields(octree);
   for (auto& f : skeleton_fields(skeleton)) fields.push_back(std::move(f));
-  for (auto* f : {&tensors, &h1, &h2, &h3, &aniso}) fields.push_back(std::move(*f));
+  for (auto* f : {&tensors, &h1, &h2, &h3, &aniso, &source}) fields.push_back(std::move(*f));
   io::write_octree_vtu(path, octree.frame, octree.tree, fields);
 }
 
@@ -127,13 +135,14 @@ void query_command(const std::filesystem::path& field_path, std::istream& points
   std::vector<metric::Metric> m(p.size());
   field.metrics_at(p, m, how);
   char buf[400];
-  out << "# x y z m_xx m_yy m_zz m_xy m_yz m_xz h1 h2 h3\n";
+  out << "# x y z m_xx m_yy m_zz m_xy m_yz m_xz h1 h2 h3 provenance\n";
   for (size_t i = 0; i < p.size(); ++i) {
     const Vec3 h = m[i].sizes();
     std::snprintf(buf, sizeof buf,
-                  "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                  "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %s\n",
                   p[i].x(), p[i].y(), p[i].z(), m[i].m[0], m[i].m[1], m[i].m[2], m[i].m[3],
-                  m[i].m[4], m[i].m[5], h[0], h[1], h[2]);
+                  m[i].m[4], m[i].m[5], h[0], h[1], h[2],
+                  std::string(metric::to_string(field.provenance_at(p[i]))).c_str());
     out << buf;
   }
 }

@@ -1,0 +1,187 @@
+// Provenance of each leaf's size: thickness inside a slab, curvature on a sphere's
+// surface, a size source's label exactly where it lowers the size (and nothing else
+// changed), gradation where the front lowers it, exterior outside; the labels survive a
+// save and load, and a version-1 file (no labels) still loads, labelled unknown.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include "../skeleton/skeleton_test_support.hpp"
+#include "core/error.hpp"
+#include "metric/build_metric.hpp"
+#include "metric/field.hpp"
+#include "shapes/shapes.hpp"
+#include "temp_dir.hpp"
+
+using namespace octometric;
+using metric::Metric;
+using metric::Provenance;
+
+namespace {
+
+struct Labelled {
+  std::unique_ptr<testing::SkeletonRun> run;
+  std::vector<Metric> metrics;
+  std::vector<Provenance> provenance;
+  metric::MetricReport report;
+};
+
+Labelled run_labelled(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& options,
+                      std::span<const metric::SizeSource> sources = {},
+                      std::unique_ptr<testing::SkeletonRun> reuse = nullptr) {
+  Labelled r;
+  r.run = reuse ? std::move(reuse) : testing::run_skeleton(mesh, options);
+  const metric::SurfaceGeometry g{*r.run->octree.bvh, r.run->surface.split.mesh,
+                                  r.run->surface.curvature};
+  r.metrics = metric::build_metric(r.run->tree(), g, r.run->skel().thickness, options.metric,
+                                   r.report, nullptr, sources, &r.provenance);
+  return r;
+}
+
+Index count(const std::vector<Provenance>& p, Provenance q) {
+  return Index(std::count(p.begin(), p.end(), q));
+}
+
+std::uint64_t fnv1a(const char* data, size_t n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= std::uint8_t(data[i]);
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("provenance: thickness in a slab, exterior outside, counts add up") {
+  pipeline::PipelineOptions options;
+  options.octree.h_min = 1.0 / 16;
+  const auto r = run_labelled(shapes::box(Vec3(0, 0, 0), Vec3(20, 20, 1), 20), options);
+  const auto& tree = r.run->tree();
+  Index mid = 0, mid_thickness = 0;
+  for (Index i = 0; i < tree.tree.size(); ++i) {
+    const auto c = tree.cell_class[size_t(i)];
+    const Vec3 p = tree.frame.cell_centre(tree.tree.leaf(i));
+    if (c == octree::CellClass::exterior) {
+      CHECK(r.provenance[size_t(i)] == Provenance::exterior);
+    } else if (p.x() > 4 && p.x() < 16 && p.y() > 4 && p.y() < 16) {
+      ++mid;
+      mid_thickness += r.provenance[size_t(i)] == Provenance::thickness;
+    }
+  }
+  REQUIRE(mid > 100);
+  CHECK(mid_thickness == mid);
+  Index total = 0;
+  for (const auto n : r.report.provenance) total += n;
+  CHECK(total == tree.tree.size());
+  CHECK(r.report.provenance[size_t(Provenance::exterior)] ==
+        count(r.provenance, Provenance::exterior));
+}
+
+TEST_CASE("provenance: curvature on a sphere's boundary leaves") {
+  pipeline::PipelineOptions options;
+  const auto r = run_labelled(shapes::icosphere(1.0, 4), options);
+  const auto& tree = r.run->tree();
+  Index boundary = 0, curvature = 0;
+  for (Index i = 0; i < tree.tree.size(); ++i)
+    if (tree.cell_class[size_t(i)] == octree::CellClass::boundary) {
+      ++boundary;
+      curvature += r.provenance[size_t(i)] == Provenance::curvature;
+    }
+  REQUIRE(boundary > 100);
+  // h_κ = θ r ≈ 0.39 < h_τ = 2r / 3: curvature, except where the size sits at a clamp.
+  CHECK(double(curvature) > 0.9 * double(boundary));
+}
+
+TEST_CASE("provenance: a size source lowers exactly where it is smaller, and says so") {
+  pipeline::PipelineOptions options;
+  options.octree.h_min = 1.0 / 16;
+  const auto mesh = shapes::box(Vec3(0, 0, 0), Vec3(20, 20, 1), 20);
+  const auto plain = run_labelled(mesh, options);
+  const auto& tree = plain.run->tree();
+  const double s = 0.05;
+  metric::SizeSource fixed{
+      Provenance::fixed,
+      std::vector<double>(size_t(tree.tree.size()), std::numeric_limits<double>::infinity())};
+  for (Index i = 0; i < tree.tree.size(); ++i)
+    if (tree.frame.cell_centre(tree.tree.leaf(i)).x() < 5) fixed.size[size_t(i)] = s;
+  const std::vector<metric::SizeSource> sources{fixed};
+  const auto r = run_labelled(mesh, options, sources, testing::run_skeleton(mesh, options));
+  Index lowered = 0;
+  for (Index i = 0; i < tree.tree.size(); ++i) {
+    const bool solid = tree.cell_class[size_t(i)] != octree::CellClass::exterior;
+    if (solid && fixed.size[size_t(i)] == s) {
+      ++lowered;
+      CHECK(r.provenance[size_t(i)] == Provenance::fixed);
+      CHECK(r.metrics[size_t(i)].sizes()[0] <= s * (1 + 1e-12));
+    } else {
+      CHECK(r.metrics[size_t(i)] == plain.metrics[size_t(i)]);
+      CHECK(r.provenance[size_t(i)] == plain.provenance[size_t(i)]);
+    }
+  }
+  REQUIRE(lowered > 100);
+  CHECK(r.report.lowered_by_sources == lowered);
+}
+
+TEST_CASE("provenance: gradation labels the leaves whose smallest size it lowered") {
+  pipeline::PipelineOptions options;
+  options.metric.gradation = 0.1;
+  const auto r = run_labelled(shapes::torus(3, 1, 64, 32), options);
+  options.metric.gradation = 0;
+  const auto plain = run_labelled(shapes::torus(3, 1, 64, 32), options);
+  const auto& tree = r.run->tree();
+  Index graded = 0;
+  for (Index i = 0; i < tree.tree.size(); ++i) {
+    // Beyond rounding: a leaf rebuilt for its other sizes may move h3 by an ulp.
+    const bool lower = r.metrics[size_t(i)].h_min() < plain.metrics[size_t(i)].h_min() * (1 - 1e-9);
+    CHECK(lower == (r.provenance[size_t(i)] == Provenance::gradation));
+    graded += lower;
+  }
+  CHECK(graded > 0);
+}
+
+TEST_CASE("provenance: saved and loaded; a version-1 file loads as unknown") {
+  pipeline::PipelineOptions options;
+  const auto r = run_labelled(shapes::torus(3, 1, 48, 24), options);
+  const auto& tree = r.run->tree();
+  const metric::MetricField field(tree.frame, tree.tree, r.metrics, r.report.h_inf, r.provenance);
+  testing::TempDir dir("provenance");
+  field.save(dir / "f.omf");
+  const auto loaded = metric::MetricField::load(dir / "f.omf");
+  CHECK(loaded.provenance() == r.provenance);
+  const Vec3 p(3, 0, 0);
+  std::uint32_t x, y, z;
+  REQUIRE(tree.frame.to_index(p, x, y, z));
+  CHECK(loaded.provenance_at(p) == r.provenance[size_t(tree.tree.find_leaf(x, y, z))]);
+  CHECK(loaded.provenance_at(Vec3(1e6, 0, 0)) == Provenance::exterior);
+  // The same file as version 1: no labels, digest recomputed.
+  std::string bytes;
+  {
+    std::ifstream in(dir / "f.omf", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const size_t n = size_t(tree.tree.size());
+  std::string v1 = bytes.substr(0, bytes.size() - 8 - n);
+  const std::uint32_t one = 1;
+  std::memcpy(v1.data() + 8, &one, 4);
+  const std::uint64_t digest = fnv1a(v1.data(), v1.size());
+  v1.append(reinterpret_cast<const char*>(&digest), 8);
+  {
+    std::ofstream out(dir / "v1.omf", std::ios::binary);
+    out.write(v1.data(), std::streamsize(v1.size()));
+  }
+  const auto old = metric::MetricField::load(dir / "v1.omf");
+  CHECK(old.metrics() == r.metrics);
+  CHECK(count(old.provenance(), Provenance::unknown) == Index(n));
+  // A label out of range is refused.
+  std::string bad = bytes;
+  bad[bytes.size() - 9] = char(100);
+  const std::uint64_t d2 = fnv1a(bad.data(), bad.size() - 8);
+  std::memcpy(bad.data() + bad.size() - 8, &d2, 8);
+  {
+    std::ofstream out(dir / "bad.omf", std::ios::binary);
+    out.write(bad.data(), std::streamsize(bad.size()));
+  }
+  CHECK_THROWS_AS(metric::MetricField::load(dir / "bad.omf"), BadInput);
+}
