@@ -219,6 +219,46 @@ surface::TriangleMesh wedge(double angle_deg, double leg, double depth, int n) {
   return b.finish();
 }
 
+surface::TriangleMesh plate_with_hole(double side, double thickness, double radius, int n_around,
+                                      int n_radial, int n_thick) {
+  require(side > 0 && thickness > 0 && radius > 0 && 2 * radius < side && n_around >= 8 &&
+              n_around % 8 == 0 && n_radial >= 1 && n_thick >= 1,
+          "plate_with_hole parameters");
+  using Vec2 = Eigen::Vector2d;
+  SoupBuilder b(side);
+  const double pi = std::numbers::pi;
+  // Point k of ray i in the plane z: from the hole (k = 0) to the square (k = n_radial)
+  // along the ray at angle 2πi/n_around.
+  auto at = [&](int i, int k, double z) {
+    const double a = 2 * pi * (i % n_around) / n_around;
+    const Vec2 dir(std::cos(a), std::sin(a));
+    const Vec2 hole = radius * dir;
+    const Vec2 square = (side / 2) * dir / std::max(std::abs(dir.x()), std::abs(dir.y()));
+    const Vec2 p = hole + (square - hole) * (double(k) / n_radial);
+    return Vec3(p.x(), p.y(), z);
+  };
+  auto level = [&](int j) { return thickness * j / n_thick; };
+  for (int i = 0; i < n_around; ++i) {
+    for (int k = 0; k < n_radial; ++k) {
+      // Top (+z): radial × tangential is +z.
+      b.triangle(at(i, k, thickness), at(i, k + 1, thickness), at(i + 1, k + 1, thickness));
+      b.triangle(at(i, k, thickness), at(i + 1, k + 1, thickness), at(i + 1, k, thickness));
+      b.triangle(at(i, k, 0), at(i + 1, k + 1, 0), at(i, k + 1, 0));
+      b.triangle(at(i, k, 0), at(i + 1, k, 0), at(i + 1, k + 1, 0));
+    }
+    for (int j = 0; j < n_thick; ++j) {
+      const double z0 = level(j), z1 = level(j + 1);
+      // Hole wall, outward (out of the solid) towards the axis.
+      b.triangle(at(i, 0, z0), at(i, 0, z1), at(i + 1, 0, z1));
+      b.triangle(at(i, 0, z0), at(i + 1, 0, z1), at(i + 1, 0, z0));
+      // Sides, outward.
+      b.triangle(at(i, n_radial, z0), at(i + 1, n_radial, z0), at(i + 1, n_radial, z1));
+      b.triangle(at(i, n_radial, z0), at(i + 1, n_radial, z1), at(i, n_radial, z1));
+    }
+  }
+  return b.finish();
+}
+
 surface::TriangleMesh concatenate(const surface::TriangleMesh& a, const surface::TriangleMesh& b) {
   surface::TriangleMesh m;
   m.V.resize(a.V.rows() + b.V.rows(), 3);

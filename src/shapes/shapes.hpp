@@ -24,6 +24,14 @@ surface::TriangleMesh box(const Vec3& lo, const Vec3& hi, int n);
 /// `leg` in the xy plane (apex at origin, bisector along +x), extruded along z by `depth`.
 surface::TriangleMesh wedge(double angle_deg, double leg, double depth, int n);
 
+/// Square plate [−side/2, side/2]² × [0, thickness] with a cylindrical hole of `radius`
+/// along z through its centre (Zhu et al. Figure 1, extruded). `n_around` (a multiple of
+/// 8, so the square's corners are vertices) segments around the hole, `n_radial` rings
+/// from the hole to the square's sides, `n_thick` layers through the thickness. A vertex of
+/// the hole lies on the +x axis.
+surface::TriangleMesh plate_with_hole(double side, double thickness, double radius, int n_around,
+                                      int n_radial, int n_thick);
+
 /// Concatenation of meshes (vertices not welded).
 surface::TriangleMesh concatenate(const surface::TriangleMesh& a, const surface::TriangleMesh& b);
 

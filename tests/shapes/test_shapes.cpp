@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
@@ -59,4 +60,16 @@ TEST_CASE("shapes are closed, outward and of the right volume and genus") {
   CHECK(euler(w) == 2);
   const double h = 30.0 * pi / 360.0;
   CHECK(volume(w) == Approx(4 * std::sin(h) * std::cos(h)).epsilon(1e-9));
+
+  // Zhu's Figure 1 plate, extruded: genus 1, volume (side² − the hole polygon's area) t.
+  auto p = shapes::plate_with_hole(10, 1, 0.5, 64, 12, 2);
+  CHECK(closed_and_oriented(p));
+  CHECK(euler(p) == 0);
+  const double hole = 64 * 0.5 * 0.25 * std::sin(2 * pi / 64);  // the inscribed polygon
+  CHECK(volume(p) == Approx(100 - hole).epsilon(1e-9));
+  CHECK(p.V.col(0).maxCoeff() == Approx(5));
+  double nearest = 1e9;  // no vertex inside the hole
+  for (Index v = 0; v < p.num_vertices(); ++v)
+    nearest = std::min(nearest, std::hypot(p.V(v, 0), p.V(v, 1)));
+  CHECK(nearest == Approx(0.5).epsilon(1e-12));
 }
