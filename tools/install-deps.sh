@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config python3
           libeigen3-dev libvtk9-dev libtet1.5-dev libboost-program-options-dev
-          catch2 nlohmann-json3-dev)
+          catch2 nlohmann-json3-dev gmsh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
