@@ -347,8 +347,9 @@ std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeom
   watch.restart();
   std::vector<char> graded;
   report.graded = apply_gradation(octree, metrics, options.gradation, nullptr, &graded);
-  for (Index i = 0; i < leaves; ++i)
-    if (graded[size_t(i)]) provenance[size_t(i)] = Provenance::gradation;
+  for (Index i = 0; i < leaves; ++i)  // exterior leaves stay exterior, graded or not
+    if (graded[size_t(i)] && octree.cell_class[size_t(i)] != octree::CellClass::exterior)
+      provenance[size_t(i)] = Provenance::gradation;
   report.gradation_s = watch.seconds();
   for (const auto p : provenance) ++report.provenance[size_t(p)];
   if (provenance_out) *provenance_out = std::move(provenance);

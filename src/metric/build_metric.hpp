@@ -21,7 +21,7 @@
 // the label of the nearest boundary leaf (breadth-first over the cell graph, ties to the
 // lower leaf id), whose value its diffused metric carries; a smallest size at h_min or
 // h_max is clamp; a source that lowers it gives its own label; gradation, when its front
-// lowers it; exterior leaves are exterior.
+// lowers it; exterior leaves are exterior (graded or not).
 // Deterministic: the result does not depend on thread count or triangle order.
 #include <array>
 #include <cstdint>

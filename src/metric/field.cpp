@@ -127,6 +127,18 @@ const MetricField::Corners& MetricField::corners() const {
         if (std::find(around.begin(), around.begin() + count, leaf) == around.begin() + count)
           around[size_t(count++)] = leaf;
       }
+      // Where the solid meets the outside, the solid's leaves alone: exterior leaves
+      // (I / h_inf²) would coarsen the surface's sizes (only with provenance recorded).
+      bool solid = false;
+      for (int a = 0; a < count; ++a)
+        solid = solid || provenance_[size_t(around[size_t(a)])] != Provenance::exterior;
+      if (solid) {
+        int kept = 0;
+        for (int a = 0; a < count; ++a)
+          if (provenance_[size_t(around[size_t(a)])] != Provenance::exterior)
+            around[size_t(kept++)] = around[size_t(a)];
+        count = kept;
+      }
       for (int a = 1; a < count; ++a)  // ascending: a fixed order of the sum
         for (int b = a; b > 0 && around[size_t(b - 1)] > around[size_t(b)]; --b)
           std::swap(around[size_t(b - 1)], around[size_t(b)]);

@@ -8,7 +8,10 @@
 //  - metric_at(p, log_euclidean): trilinear in the leaf of log M at its 8 corners, a
 //    corner's log M being the mean over the leaves that touch it — or, for a corner
 //    inside a face or edge of a larger leaf (hanging), that leaf's interpolation there —
-//    then exp: continuous across leaves, 2:1 faces included, and SPD by construction;
+//    then exp: continuous across leaves, 2:1 faces included, and SPD by construction. A
+//    corner touching the solid averages the solid's leaves only (exterior leaves, known
+//    by their provenance, would pull the surface's sizes towards h_inf), so the field is
+//    continuous inside the solid and jumps only where it meets the outside;
 //    the corner table is built on first use;
 //  - size_at(p, ...): the smallest of the three sizes there (the isotropic size a
 //    simplex mesher would use);

@@ -135,13 +135,17 @@ TEST_CASE("provenance: gradation labels the leaves whose smallest size it lowere
   for (Index i = 0; i < tree.tree.size(); ++i) {
     // Beyond rounding: a leaf rebuilt for its other sizes may move h3 by an ulp.
     const bool lower = r.metrics[size_t(i)].h_min() < plain.metrics[size_t(i)].h_min() * (1 - 1e-9);
+    if (tree.cell_class[size_t(i)] == octree::CellClass::exterior) {
+      CHECK(r.provenance[size_t(i)] == Provenance::exterior);
+      continue;
+    }
     CHECK(lower == (r.provenance[size_t(i)] == Provenance::gradation));
     graded += lower;
   }
   CHECK(graded > 0);
 }
 
-TEST_CASE("provenance: saved and loaded; a version-1 file loads as unknown") {
+TEST_CASE("provenance: saved and loaded, a version-1 file loads as unknown") {
   pipeline::PipelineOptions options;
   const auto r = run_labelled(shapes::torus(3, 1, 48, 24), options);
   const auto& tree = r.run->tree();
@@ -184,4 +188,34 @@ TEST_CASE("provenance: saved and loaded; a version-1 file loads as unknown") {
     out.write(bad.data(), std::streamsize(bad.size()));
   }
   CHECK_THROWS_AS(metric::MetricField::load(dir / "bad.omf"), BadInput);
+}
+
+TEST_CASE("provenance: log-Euclidean corners at the surface average the solid's leaves only") {
+  pipeline::PipelineOptions options;
+  const auto r = run_labelled(shapes::torus(3, 1, 64, 32), options);
+  const auto& tree = r.run->tree();
+  const metric::MetricField labelled(tree.frame, tree.tree, r.metrics, r.report.h_inf,
+                                     r.provenance);
+  const metric::MetricField unlabelled(tree.frame, tree.tree, r.metrics, r.report.h_inf);
+  std::vector<double> with, without;
+  for (Index i = 0; i < tree.tree.size(); ++i) {
+    if (tree.cell_class[size_t(i)] != octree::CellClass::boundary) continue;
+    // A point near the leaf's corner, inside it.
+    const Box3 b = tree.frame.cell_box(tree.tree.leaf(i));
+    const Vec3 p = b.min + 0.02 * (b.max - b.min);
+    const double h = r.metrics[size_t(i)].h_min();
+    with.push_back(labelled.size_at(p, metric::Interpolation::log_euclidean) / h);
+    without.push_back(unlabelled.size_at(p, metric::Interpolation::log_euclidean) / h);
+  }
+  REQUIRE(with.size() > 500);
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  INFO("median size / leaf size: " << median(with) << " with labels, " << median(without)
+                                   << " without");
+  CHECK(median(with) < 1.25);
+  CHECK(median(without) > 1.3);  // exterior leaves pull the corners towards h_inf
+  CHECK(*std::max_element(with.begin(), with.end()) <
+        *std::max_element(without.begin(), without.end()));
 }
