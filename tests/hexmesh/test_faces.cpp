@@ -95,7 +95,7 @@ TEST_CASE("faces: quads sorted by their sorted vertex ids, the same on every cal
   CHECK(a.quad.rows() == 3 * 2 * 5 + 4 * 2 * 4 + 4 * 3 * 3);  // x-, y-, z-normal quads
 }
 
-TEST_CASE("faces: a grid is conformal and valid; each defect is counted") {
+TEST_CASE("faces: a grid is conformal and valid, each defect is counted") {
   const HexMesh grid = cartesian_grid(3, 3, 3);
   const ConformityReport clean = check_conformity(grid);
   CHECK(clean.ok());

@@ -302,7 +302,7 @@ TEST_CASE("pillow: a whole grid — one layer along the box") {
   require_valid(m);
 }
 
-TEST_CASE("pillow: an empty set changes nothing; a fraction outside (0, 0.5) throws") {
+TEST_CASE("pillow: an empty set changes nothing, a fraction outside (0, 0.5) throws") {
   HexMesh m = cartesian_grid(2, 2, 2);
   const HexMesh before = m;
   const PillowReport p = pillow(m, std::vector<char>(8, 0), 0.25);
@@ -351,7 +351,7 @@ TEST_CASE("dice: an N³ grid gives 8N³ unit-Jacobian hexes and (2N+1)³ vertice
   }
 }
 
-TEST_CASE("dice: after pillowing, #V' = #V + #E + #Q + #H; twice still valid") {
+TEST_CASE("dice: after pillowing, #V' = #V + #E + #Q + #H, twice still valid") {
   HexMesh m = cartesian_grid(3, 3, 3);
   pillow(m, set_of(m, 3, 3, {{1, 1, 1}, {2, 1, 1}, {0, 0, 0}}), 0.25);
   const Index nv = m.vertices(), ne = unique_edges(m), nq = Index(build_faces(m).quad.rows()),

@@ -136,7 +136,7 @@ TEST_CASE("metric: nᵀ M n = h_τ⁻² at boundary cells before diffusion") {
   CHECK(checked > 1000);
 }
 
-TEST_CASE("metric: gradation bounds growth on every face pair; rate 0 changes nothing") {
+TEST_CASE("metric: gradation bounds growth on every face pair, rate 0 changes nothing") {
   pipeline::PipelineOptions options;
   const auto base = run_metric(shapes::torus(3, 1, 96, 48), options);
   const auto& tree = base.run->tree();
