@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/output_files.hpp"
+#include "io/text_buffer.hpp"
 #include "surface/text_scanner.hpp"
 
 namespace octometric::io {
@@ -20,25 +21,8 @@ namespace {
 using surface::detail::NumberParse;
 using surface::detail::TextScanner;
 
-void append(std::string& out, double v) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  out.append(b, size_t(r.ptr - b));
-}
-
-void append(std::string& out, long long v) {
-  char b[24];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  out.append(b, size_t(r.ptr - b));
-}
-
-constexpr size_t kFlushBytes = size_t(1) << 20;
-
-void flush_if_full(std::string& buf, std::ostream& out, bool force = false) {
-  if (!force && buf.size() < kFlushBytes) return;
-  out.write(buf.data(), std::streamsize(buf.size()));
-  buf.clear();
-}
+using detail::append;
+using detail::flush_if_full;
 
 const char* const kHeader = "MeshVersionFormatted 2\nDimension 3\n";
 

@@ -7,31 +7,14 @@
 
 #include "core/error.hpp"
 #include "core/output_files.hpp"
+#include "io/text_buffer.hpp"
 
 namespace octometric::io {
 namespace {
 
-// Shortest text that reads back to the same double.
-void append(std::string& out, double v) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  out.append(b, size_t(r.ptr - b));
-}
-
-void append(std::string& out, long long v) {
-  char b[24];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  out.append(b, size_t(r.ptr - b));
-}
-
-// The buffer goes to the stream whenever it grows past this, so memory stays bounded.
-constexpr size_t kFlushBytes = size_t(1) << 20;
-
-void flush_if_full(std::string& buf, std::ostream& out, bool force = false) {
-  if (!force && buf.size() < kFlushBytes) return;
-  out.write(buf.data(), std::streamsize(buf.size()));
-  buf.clear();
-}
+using detail::append;
+using detail::flush_if_full;
+using detail::kFlushBytes;
 
 void check_mesh(const octree::TetMesh& mesh, const char* who) {
   const Index n = Index(mesh.nodes.size());
