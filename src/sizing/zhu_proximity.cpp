@@ -76,6 +76,17 @@ double first_hit(const spatial::TriangleBVH& bvh, const Vec3& o, const Vec3& d, 
       1e-9 * std::max({root.diagonal(), o.cwiseAbs().maxCoeff(), root.min.cwiseAbs().maxCoeff(),
                        root.max.cwiseAbs().maxCoeff()});
   double best = kInf;
+  const bool has_skip = skip >= 0 && skip < mesh.num_triangles();
+  const Index s0 = has_skip ? mesh.F(skip, 0) : -1, s1 = has_skip ? mesh.F(skip, 1) : -1,
+              s2 = has_skip ? mesh.F(skip, 2) : -1;
+  auto touches_skip = [&](Index f) {
+    if (!has_skip) return false;
+    for (int k = 0; k < 3; ++k) {
+      const Index v = mesh.F(f, k);
+      if (v == s0 || v == s1 || v == s2) return true;
+    }
+    return false;
+  };
   // Depth-first, the child the ray enters first visited first, boxes entered beyond the
   // best hit pruned.
   struct Entry {
@@ -92,7 +103,7 @@ double first_hit(const spatial::TriangleBVH& bvh, const Vec3& o, const Vec3& d, 
     if (n.count > 0) {
       for (Index k = n.first; k < n.first + n.count; ++k) {
         const Index f = order[size_t(k)];
-        if (f == skip) continue;
+        if (touches_skip(f)) continue;
         best = std::min(
             best, ray_triangle(o, d, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)));
       }
@@ -210,7 +221,8 @@ std::vector<SourceEntity> face_proximity_sources(const ZhuInputs& inputs, double
       const std::array<double, 3> len = {(t.b - t.a).norm(), (t.c - t.b).norm(),
                                          (t.a - t.c).norm()};
       const int e = int(std::max_element(len.begin(), len.end()) - len.begin());
-      if (len[size_t(e)] > kFacetRatio * scale && t.depth < kFacetDepth) {
+      if (len[size_t(e)] > kFacetRatio * scale && len[size_t(e)] > inputs.h_min &&
+          t.depth < kFacetDepth) {
         const std::array<Vec3, 3> v = {t.a, t.b, t.c};
         const Vec3& p = v[size_t(e)];
         const Vec3& q = v[size_t((e + 1) % 3)];

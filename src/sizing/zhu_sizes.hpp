@@ -9,9 +9,10 @@
 //  - proximity (§2.2.3, §3.3): S = d_gap / N.
 //    Face–face: the gap of a facet is the distance from its centroid along its normal
 //    (−n through the solid for side = inside, +n through the void for outside, the
-//    smaller for both) to the first other triangle hit, the paper's "visible facet"
-//    read as a ray. A facet longer than kFacetRatio times its gap is split at the
-//    midpoint of its longest edge and each half measured again, up to kFacetDepth
+//    smaller for both) to the first triangle hit that shares no vertex with it (a
+//    neighbour across a crease is no gap), the paper's "visible facet" read as a ray. A
+//    facet longer than kFacetRatio times its gap (and than the octree's h_min) is split at
+//    the midpoint of its longest edge and each half measured again, up to kFacetDepth
 //    levels (§3.3's refinement, so a slender facet does not spread a gap found at its
 //    centroid over its whole length). A facet whose ray hits nothing is compared instead
 //    with its distance to the nearest triangle ahead of it that faces it (so a big facet
@@ -56,6 +57,9 @@ struct ZhuInputs {
   /// A BVH over the same triangles (any vertex numbering) for the proximity rays; null:
   /// built from `mesh` when needed.
   const spatial::TriangleBVH* bvh = nullptr;
+  /// The octree's h_min: proximity facets are not split below it (the lattice does not
+  /// resolve a finer pattern of gaps); 0: no floor.
+  double h_min = 0;
 };
 
 /// Figures of one size function, for the summary.
@@ -93,7 +97,9 @@ std::vector<SourceEntity> face_proximity_sources(const ZhuInputs& inputs, double
 std::vector<SourceEntity> edge_proximity_sources(const ZhuInputs& inputs, double cells);
 
 /// The first hit of the ray o + t d (t > 0, d unit) on the triangles of `bvh` other than
-/// `skip`: its t, +infinity if none. The minimum over triangles, exact (order-free).
+/// `skip` and the triangles sharing a vertex with it in `bvh`'s mesh (at a crease a
+/// neighbour is hit at once: no gap): its t, +infinity if none. The minimum over
+/// triangles, exact (order-free).
 double first_hit(const spatial::TriangleBVH& bvh, const Vec3& o, const Vec3& d, Index skip);
 
 /// The size fields per leaf of `lattice` (see the header comment). Each is computed
