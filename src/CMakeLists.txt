@@ -6,6 +6,7 @@ add_subdirectory(spatial)
 add_subdirectory(octree)
 add_subdirectory(skeleton)
 add_subdirectory(metric)
+add_subdirectory(tetmesh)
 add_subdirectory(sizing)
 add_subdirectory(hexmesh)
 add_subdirectory(io)
@@ -15,6 +16,6 @@ add_library(octometric_octometric INTERFACE)
 add_library(octometric::octometric ALIAS octometric_octometric)
 set_target_properties(octometric_octometric PROPERTIES EXPORT_NAME octometric)
 target_link_libraries(octometric_octometric INTERFACE octometric::core octometric::shapes
-  octometric::surface octometric::curvature octometric::spatial octometric::octree octometric::skeleton octometric::metric octometric::sizing octometric::hexmesh octometric::io
+  octometric::surface octometric::curvature octometric::spatial octometric::octree octometric::skeleton octometric::metric octometric::tetmesh octometric::sizing octometric::hexmesh octometric::io
   octometric::pipeline)
 install(TARGETS octometric_octometric EXPORT octometricTargets)

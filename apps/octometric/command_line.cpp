@@ -18,6 +18,8 @@ namespace {
 const char* const kUsage =
     "usage: octometric <command> INPUT --out DIR [options]\n"
     "       octometric hex FIELD.omf --surface INPUT --out DIR [options]\n"
+    "       octometric tet INPUT --field FIELD.omf --out DIR [options]\n"
+    "       octometric export FIELD.omf --out DIR [--export.formats LIST] [options]\n"
     "       octometric query FIELD.omf [--points FILE]\n"
     "\n"
     "Turns a triangulated solid (STL, OBJ, OFF, PLY, VTP) into an anisotropic metric\n"
@@ -40,12 +42,21 @@ const char* const kUsage =
     "             in the metric, the hexes inside INPUT's solid. Writes DIR/overlay.vtu,\n"
     "             DIR/hex_interior.vtu, DIR/hex_interior_before.vtu (unrelocated) and\n"
     "             DIR/summary.json.\n"
+    "  export     octometric export FIELD.omf --out DIR: the field for other meshers, on a\n"
+    "             conforming tetrahedralisation of its octree: Gmsh .pos (TS/SS views) and\n"
+    "             .msh 4.1 (node data, a PostView background field), MMG .mesh + .sol, TetGen\n"
+    "             .b.node/.b.ele/.b.mtr (--export.formats, default all). `run` writes them\n"
+    "             too when --export.formats is given.\n"
     "  query      octometric query FIELD.omf [--points FILE]: the metric at each `x y z`\n"
     "             line (stdin by default): six components and three sizes per line.\n"
     "  skeleton   the octree stage, then the chessboard distance transform, the medial-\n"
     "             axis skeleton with separation-angle pruning, and the thickness field.\n"
     "             Writes DIR/surface.vtp, DIR/octree.vtu (with delta, thickness and\n"
     "             skeleton flags), DIR/skeleton.vtu and DIR/summary.json.\n"
+    "  tet        octometric tet INPUT --field FIELD.omf --out DIR: a quality tetrahedral\n"
+    "             mesh of INPUT (TetGen) whose edge lengths follow FIELD's isotropic size\n"
+    "             (or its smallest size everywhere: --tet.uniform). Writes DIR/tets.vtu and\n"
+    "             DIR/summary.json (element count, edge length / size, quality).\n"
     "\n"
     "Run `octometric <command> --help` for the options of a command.\n"
     "\n"
@@ -106,6 +117,97 @@ po::options_description stage_options(pipeline::PipelineOptions& o) {
       "skeleton.solver-tolerance",
       po::value(&o.skeleton.solver_tolerance)->default_value(o.skeleton.solver_tolerance),
       "relative residual to which the thickness system is solved");
+  po::options_description sizing_options(
+      "sizing stage (size sources beyond the geometric metric; all off by default)");
+  auto& z = o.sizing.zhu;
+  auto& q = o.sizing.quadros;
+  auto degrees = [](double& target) {
+    return po::value<double>()
+        ->default_value(skeleton::to_degrees(target))
+        ->notifier([&target](double deg) { target = deg * std::numbers::pi / 180; });
+  };
+  sizing_options.add_options()("sizing.fixed", po::value(&z.fixed)->composing()->multitoken(),
+                               "fixed size on entities, radiated (Zhu): patch:ID[,ID...]:SIZE, "
+                               "box:X0,Y0,Z0,X1,Y1,Z1:SIZE or points:FILE:SIZE; repeatable")(
+      "sizing.fixed-growth", po::value(&z.fixed_growth)->default_value(z.fixed_growth),
+      "growth rate g of the fixed sizes")("sizing.fixed-limit",
+                                          po::value(&z.fixed_limit)->default_value(z.fixed_limit),
+                                          "size limit of the fixed sizes (0: octree h_max)")(
+      "sizing.curvature", po::value(&z.curvature)->default_value(z.curvature)->implicit_value(true),
+      "Zhu's curvature size S = 2 sin(θ/2) / ρ_max on the surface, radiated")(
+      "sizing.curvature-angle", degrees(z.curvature_angle),
+      "θ of the curvature size function, degrees")(
+      "sizing.curvature-growth", po::value(&z.curvature_growth)->default_value(z.curvature_growth),
+      "growth rate of the curvature sizes")(
+      "sizing.curvature-limit", po::value(&z.curvature_limit)->default_value(z.curvature_limit),
+      "size limit of the curvature sizes (0: octree h_max)")(
+      "sizing.proximity", po::value(&z.proximity)->default_value(z.proximity)->implicit_value(true),
+      "Zhu's proximity size S = gap / N (face-face, and edge-edge within a patch), radiated")(
+      "sizing.proximity-cells", po::value(&z.proximity_cells)->default_value(z.proximity_cells),
+      "N: cells across a gap")(
+      "sizing.proximity-side",
+      po::value<std::string>()
+          ->default_value(sizing::to_string(z.proximity_side))
+          ->notifier(
+              [&z](const std::string& t) { z.proximity_side = sizing::parse_proximity_side(t); }),
+      "where face-face gaps are measured: inside (through the solid), outside or both")(
+      "sizing.proximity-edges",
+      po::value(&z.proximity_edges)->default_value(z.proximity_edges)->implicit_value(true),
+      "also the edge-edge gaps across each patch")(
+      "sizing.proximity-growth", po::value(&z.proximity_growth)->default_value(z.proximity_growth),
+      "growth rate of the proximity sizes")(
+      "sizing.proximity-limit", po::value(&z.proximity_limit)->default_value(z.proximity_limit),
+      "size limit of the proximity sizes (0: octree h_max)")(
+      "sizing.growth-law",
+      po::value<std::string>()
+          ->default_value(sizing::to_string(z.growth_law))
+          ->notifier([&z](const std::string& t) { z.growth_law = sizing::parse_growth_law(t); }),
+      "how radiated sizes grow with distance R: zhu-loop (the paper's loop, closed form) or "
+      "linear (s + (g - 1) R)")(
+      "sizing.skeleton-sources",
+      po::value(&q.skeleton_sources)->default_value(q.skeleton_sources)->implicit_value(true),
+      "Quadros: source points on the medial skeleton, size tau / sizing.cells-across")(
+      "sizing.curvature-sources",
+      po::value(&q.curvature_sources)->default_value(q.curvature_sources)->implicit_value(true),
+      "Quadros: source points at curved surface vertices, size 2 R sin(θ/2)")(
+      "sizing.curve-sources",
+      po::value(&q.curve_sources)->default_value(q.curve_sources)->implicit_value(true),
+      "Quadros: source points along feature curves, size length / sizing.curve-divisions")(
+      "sizing.skeleton-weight", po::value(&q.skeleton_weight)->default_value(q.skeleton_weight),
+      "Eq. 13 weight of the skeleton sources")(
+      "sizing.curvature-weight", po::value(&q.curvature_weight)->default_value(q.curvature_weight),
+      "Eq. 13 weight of the curvature sources")(
+      "sizing.curve-weight", po::value(&q.curve_weight)->default_value(q.curve_weight),
+      "Eq. 13 weight of the curve sources")(
+      "sizing.overall-scale", po::value(&q.overall_scale)->default_value(q.overall_scale),
+      "Eq. 13 overall scale of the source sizes")("sizing.d-min",
+                                                  po::value(&q.d_min)->default_value(q.d_min),
+                                                  "smallest source size (0: octree h_min)")(
+      "sizing.d-max", po::value(&q.d_max)->default_value(q.d_max),
+      "largest source size (0: octree h_max)")(
+      "sizing.cells-across", po::value(&q.cells_across)->default_value(q.cells_across),
+      "skeleton sources: cells across the local thickness")(
+      "sizing.skeleton-scope", po::value(&q.skeleton_scope)->default_value(q.skeleton_scope),
+      "skeleton sources: scope in medial radii")("sizing.curvature-sources-angle",
+                                                 degrees(q.curvature_angle),
+                                                 "curvature sources: θ, degrees")(
+      "sizing.curvature-scope", po::value(&q.curvature_scope)->default_value(q.curvature_scope),
+      "curvature sources: scope in source sizes")(
+      "sizing.curve-divisions", po::value(&q.curve_divisions)->default_value(q.curve_divisions),
+      "curve sources: divisions of a curve's length")(
+      "sizing.curve-scope", po::value(&q.curve_scope)->default_value(q.curve_scope),
+      "curve sources: scope in source sizes")(
+      "sizing.end-factor", po::value(&q.end_factor)->default_value(q.end_factor),
+      "local sizing function f(d) = s (1 - end_factor d / scope)")(
+      "sizing.lipschitz", po::value(&q.lipschitz)->default_value(q.lipschitz),
+      "α: the source field is filtered until |s(p) - s(q)| <= α |p - q| on every face pair")(
+      "sizing.median-passes", po::value(&q.median_passes)->default_value(q.median_passes),
+      "median filter passes before the mean sweeps")(
+      "sizing.mean-sweeps", po::value(&q.mean_sweeps)->default_value(q.mean_sweeps),
+      "mean sweeps per filter round")(
+      "sizing.max-filter-rounds",
+      po::value(&q.max_filter_rounds)->default_value(q.max_filter_rounds),
+      "filter rounds before the exact Lipschitz step takes over");
   po::options_description metric("metric stage");
   metric.add_options()("metric.cells-across",
                        po::value(&o.metric.cells_across)->default_value(o.metric.cells_across),
@@ -180,13 +282,38 @@ po::options_description stage_options(pipeline::PipelineOptions& o) {
           ->default_value(hexmesh::to_string(o.hex.inside))
           ->notifier([&o](const std::string& t) { o.hex.inside = hexmesh::parse_inside_test(t); }),
       "a hex is inside the solid by its centroid or by all 8 corners (centroid, corners)");
+  po::options_description tet("tet stage (`tet` only)");
+  tet.add_options()("tet.radius-edge",
+                    po::value(&o.tet.radius_edge)->default_value(o.tet.radius_edge),
+                    "radius-edge bound of TetGen's refinement: circumradius / shortest edge, >= 1")(
+      "tet.size-factor", po::value(&o.tet.size_factor)->default_value(o.tet.size_factor),
+      "calibration: TetGen splits tets whose circumradius exceeds this x the size, so that "
+      "edges come out at the field's size")(
+      "tet.uniform", po::value(&o.tet.uniform)->default_value(o.tet.uniform)->implicit_value(true),
+      "mesh at the field's smallest size over the solid everywhere (the uniform comparison)")(
+      "tet.coarsen", po::value(&o.tet.coarsen)->default_value(o.tet.coarsen),
+      "coarsen the surface to the wanted sizes before TetGen (true/false)")(
+      "tet.coarsen-angle",
+      po::value(&o.tet.coarsen_angle_deg)->default_value(o.tet.coarsen_angle_deg),
+      "largest turn of a triangle's normal in one coarsening collapse, degrees")(
+      "tet.max-elements", po::value(&o.tet.max_elements)->default_value(o.tet.max_elements),
+      "tet budget; exceeding it (or its estimate) stops with exit code 4");
   po::options_description all;
-  all.add(surface).add(curvature).add(octree).add(skeleton).add(metric).add(hex);
+  all.add(surface)
+      .add(curvature)
+      .add(octree)
+      .add(skeleton)
+      .add(sizing_options)
+      .add(metric)
+      .add(hex)
+      .add(tet);
   return all;
 }
 
 std::string synopsis(const std::string& command) {
   if (command == "hex") return "FIELD.omf --surface INPUT --out DIR [options]";
+  if (command == "tet") return "INPUT --field FIELD.omf --out DIR [options]";
+  if (command == "export") return "FIELD.omf --out DIR [--export.formats LIST] [options]";
   if (command == "query") return "FIELD.omf [--points FILE] [--interpolation cell|log-euclidean]";
   return "INPUT --out DIR [options]";
 }
@@ -213,7 +340,8 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
   }
   inv.command = args[0];
   if (inv.command != "surface" && inv.command != "octree" && inv.command != "skeleton" &&
-      inv.command != "run" && inv.command != "query" && inv.command != "hex")
+      inv.command != "run" && inv.command != "query" && inv.command != "hex" &&
+      inv.command != "tet" && inv.command != "export")
     throw BadOption("unknown command '" + inv.command + "' (run `octometric --help`)");
   args.erase(args.begin());
 
@@ -224,6 +352,7 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
       "config,c", po::value(&config), "INI file with the same keys ([surface] feature-angle = 30)")(
       "surface", po::value<std::string>(),
       "hex: the solid's surface, INPUT of the run that made FIELD (for the inside test)")(
+      "field", po::value<std::string>(), "tet: the field (field.omf) the mesh follows")(
       "points", po::value<std::string>(&inv.points),
       "query: file of `x y z` lines (default: stdin)")(
       "interpolation", po::value<std::string>(&inv.interpolation)->default_value("cell"),
@@ -236,7 +365,19 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
   po::positional_options_description positional;
   positional.add("input", 1);
 
+  po::options_description exports("exports (export, and run with --export.formats)");
+  std::string formats = "all";
+  exports.add_options()("export.formats", po::value(&formats)->default_value(formats),
+                        "comma-separated: gmsh-pos, gmsh-msh, mmg, tetgen (or all)")(
+      "export.leaves", po::value<std::string>()->default_value("solid"),
+      "solid (the leaves of the solid) or all (the whole octree; exterior leaves carry h_inf)")(
+      "export.tensor",
+      po::value(&inv.exports.tensor)->default_value(inv.exports.tensor)->implicit_value(true),
+      "write the tensors as well as the sizes (false: sizes only)")(
+      "export.name", po::value(&inv.exports.name)->default_value(inv.exports.name),
+      "base name of the exported files");
   po::options_description stages = stage_options(inv.options);
+  stages.add(exports);
   po::options_description visible;
   visible.add(general).add(stages);
   po::options_description cmdline;
@@ -266,9 +407,23 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
   } catch (const po::error& e) {
     throw BadOption(e.what());
   }
+  inv.exports.set_formats(formats);
+  inv.exports_requested = !vm["export.formats"].defaulted();
+  {
+    const auto leaves = vm["export.leaves"].as<std::string>();
+    if (leaves == "solid")
+      inv.exports.leaves = pipeline::ExportOptions::Leaves::solid;
+    else if (leaves == "all")
+      inv.exports.leaves = pipeline::ExportOptions::Leaves::all;
+    else
+      throw BadOption("export.leaves = " + leaves + ": must be solid or all");
+  }
+  inv.exports.validate();
   if (!vm.count("input"))
     throw BadOption(std::string("missing ") +
-                    (inv.command == "hex" || inv.command == "query" ? "FIELD" : "INPUT") +
+                    (inv.command == "hex" || inv.command == "query" || inv.command == "export"
+                         ? "FIELD"
+                         : "INPUT") +
                     " file (octometric " + inv.command + " " + synopsis(inv.command) + ")");
   if (inv.command == "query") {
     if (inv.interpolation != "cell" && inv.interpolation != "log-euclidean")
@@ -282,6 +437,9 @@ Invocation parse_command_line(int argc, const char* const argv[]) {
   if (inv.command == "hex" && inv.surface.empty())
     throw BadOption("missing --surface INPUT: the inside test needs the solid (octometric hex " +
                     synopsis("hex") + ")");
+  if (vm.count("field")) inv.field = vm["field"].as<std::string>();
+  if (inv.command == "tet" && inv.field.empty())
+    throw BadOption("missing --field FIELD.omf (octometric tet " + synopsis("tet") + ")");
   inv.input = vm["input"].as<std::string>();
   inv.out_dir = vm["out"].as<std::string>();
   if (inv.options.threads < 0) throw BadOption("--threads must be >= 0");

@@ -7,11 +7,13 @@
 #include "command_line.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "pipeline/run_export.hpp"
 #include "pipeline/run_hex.hpp"
 #include "pipeline/run_metric.hpp"
 #include "pipeline/run_octree.hpp"
 #include "pipeline/run_skeleton.hpp"
 #include "pipeline/run_surface.hpp"
+#include "pipeline/run_tet.hpp"
 
 namespace {
 
@@ -38,9 +40,14 @@ int main(int argc, char** argv) {
     else if (inv.command == "skeleton")
       pipeline::run_skeleton_command(inv.input, inv.out_dir, inv.options);
     else if (inv.command == "run")
-      pipeline::run_command(inv.input, inv.out_dir, inv.options);
+      pipeline::run_command(inv.input, inv.out_dir, inv.options,
+                            inv.exports_requested ? &inv.exports : nullptr);
     else if (inv.command == "hex")
       pipeline::run_hex_command(inv.input, inv.surface, inv.out_dir, inv.options);
+    else if (inv.command == "export")
+      pipeline::export_command(inv.input, inv.out_dir, inv.exports);
+    else if (inv.command == "tet")
+      pipeline::tet_command(inv.input, inv.field, inv.out_dir, inv.options);
     else if (inv.command == "query") {
       const auto how = inv.interpolation == "cell" ? metric::Interpolation::cell
                                                    : metric::Interpolation::log_euclidean;

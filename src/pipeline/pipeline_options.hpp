@@ -5,8 +5,10 @@
 #include "hexmesh/options.hpp"
 #include "metric/options.hpp"
 #include "octree/options.hpp"
+#include "sizing/options.hpp"
 #include "skeleton/options.hpp"
 #include "surface/options.hpp"
+#include "tetmesh/options.hpp"
 
 namespace octometric::pipeline {
 
@@ -15,8 +17,10 @@ struct PipelineOptions {
   curvature::Options curvature;
   octree::Options octree;
   skeleton::Options skeleton;
+  sizing::Options sizing;
   metric::Options metric;
   hexmesh::Options hex;
+  tetmesh::Options tet;
   int threads = 0;  ///< 0: OpenMP default
 
   void validate() const {
@@ -24,8 +28,10 @@ struct PipelineOptions {
     curvature.validate();
     octree.validate();
     skeleton.validate();
+    sizing.validate();
     metric.validate();
     hex.validate();
+    tet.validate();
   }
 };
 

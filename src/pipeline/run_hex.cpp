@@ -242,21 +242,11 @@ void run_hex_command(const std::filesystem::path& field_path,
   Summary summary;
   Stopwatch total;
   Stopwatch watch;
-  const metric::MetricField field = metric::MetricField::load(field_path);
-  summary.set("timing.load_field_s", watch.seconds());
-  summary.set("field", field_path.string());
-  log_line("hex", field_path.string() + ": " + std::to_string(field.tree().size()) + " leaves");
-  const SurfaceStage surface = read_and_run_surface(surface_path, options, summary);
-
-  // The solid must be the one the field was built on: at least inside its octree's root.
+  const FieldAndSurface input =
+      load_field_and_surface(field_path, surface_path, options, summary, "hex");
+  const metric::MetricField& field = input.field;
+  const SurfaceStage& surface = input.surface;
   const Box3 solid = bounding_box(surface.surface.mesh.V);
-  const octree::Frame& frame = field.frame();
-  const Vec3 root_max = frame.origin + Vec3::Constant(frame.root_size);
-  if (solid.empty() || (solid.min.array() < frame.origin.array()).any() ||
-      (solid.max.array() > root_max.array()).any())
-    throw BadInput(surface_path.string() +
-                   ": the surface's bounding box is not inside the octree of " +
-                   field_path.string() + ": not the surface the field was built from");
 
   watch.restart();
   const spatial::TriangleBVH bvh(surface.surface.mesh);

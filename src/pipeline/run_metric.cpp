@@ -13,6 +13,7 @@
 #include "core/stopwatch.hpp"
 #include "io/write_surface_vtp.hpp"
 #include "pipeline/run_hex.hpp"
+#include "pipeline/run_sizing.hpp"
 
 namespace octometric::pipeline {
 
@@ -22,10 +23,11 @@ MetricStage run_metric_stage(const SurfaceStage& surface, const OctreeStage& oct
   Stopwatch watch;
   const metric::SurfaceGeometry geometry{*octree.bvh, surface.split.mesh, surface.curvature};
   metric::MetricReport report;
+  const auto sources = run_sizing_stage(surface, octree, skeleton, options, summary);
   std::vector<metric::Provenance> provenance;
   auto metrics =
       metric::build_metric(octree.octree, geometry, skeleton.skeleton.thickness, options.metric,
-                           report, &skeleton.skeleton.graph, {}, &provenance);
+                           report, &skeleton.skeleton.graph, sources, &provenance);
   double h_min = 1e300, h_max = 0, max_anisotropy = 1;
   Index not_spd = 0;
   for (size_t i = 0; i < metrics.size(); ++i) {
@@ -93,8 +95,24 @@ void write_metric_vtu(const std::filesystem::path& path, const octree::Octree& o
   io::write_octree_vtu(path, octree.frame, octree.tree, fields);
 }
 
+namespace {
+
+// The files export_field writes for `o` (pipeline/run_export.hpp).
+std::vector<std::string> export_file_names(const ExportOptions& o) {
+  std::vector<std::string> names;
+  if (o.gmsh_pos) names.push_back(o.name + ".pos");
+  if (o.gmsh_msh) names.push_back(o.name + ".msh");
+  if (o.mmg)
+    for (const char* e : {".mesh", ".sol"}) names.push_back(o.name + e);
+  if (o.tetgen)
+    for (const char* e : {".b.node", ".b.ele", ".b.mtr"}) names.push_back(o.name + e);
+  return names;
+}
+
+}  // namespace
+
 void run_command(const std::filesystem::path& input, const std::filesystem::path& out_dir,
-                 const PipelineOptions& options) {
+                 const PipelineOptions& options, const ExportOptions* exports) {
   Summary summary;
   Stopwatch total;
   const SurfaceStage surface = read_and_run_surface(input, options, summary);
@@ -113,6 +131,11 @@ void run_command(const std::filesystem::path& input, const std::filesystem::path
   io::write_surface_vtp(out.file("surface.vtp"), surface.surface, surface.split, surface.curvature);
   write_skeleton_vtu(out.file("skeleton.vtu"), octree.octree, skel.skeleton);
   if (hex) write_hex_outputs(out, *hex);
+  if (exports) {
+    // Registered first, so a failure later removes them with the rest.
+    for (const auto& name : export_file_names(*exports)) out.file(name);
+    export_field(metric.field, out.path(), *exports, summary);
+  }
   finish_command(out, summary, input, total, watch);
 }
 

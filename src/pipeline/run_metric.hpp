@@ -9,6 +9,7 @@
 #include "metric/build_metric.hpp"
 #include "metric/field.hpp"
 #include "pipeline/pipeline_options.hpp"
+#include "pipeline/run_export.hpp"
 #include "pipeline/run_octree.hpp"
 #include "pipeline/run_skeleton.hpp"
 
@@ -35,8 +36,9 @@ void write_metric_vtu(const std::filesystem::path& path, const octree::Octree& o
 /// (pipeline/run_hex.hpp) and writes DIR/overlay.vtu, DIR/hex_interior.vtu and
 /// DIR/hex_interior_before.vtu too.
 /// Nothing is left in DIR if it fails.
+/// With `exports`, the field is exported there too (pipeline/run_export.hpp).
 void run_command(const std::filesystem::path& input, const std::filesystem::path& out_dir,
-                 const PipelineOptions& options);
+                 const PipelineOptions& options, const ExportOptions* exports = nullptr);
 
 /// `octometric query FIELD`: for each `x y z` line of `points`, prints the six packed
 /// components (xx yy zz xy yz xz) and the three sizes (h1 ≥ h2 ≥ h3) of the metric there.

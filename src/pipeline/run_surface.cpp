@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/memory.hpp"
 #include "core/output_files.hpp"
@@ -129,6 +130,28 @@ void run_surface_command(const std::filesystem::path& input, const std::filesyst
   Stopwatch watch;
   io::write_surface_vtp(out.file("surface.vtp"), stage.surface, stage.split, stage.curvature);
   finish_command(out, summary, input, total, watch);
+}
+
+FieldAndSurface load_field_and_surface(const std::filesystem::path& field_path,
+                                       const std::filesystem::path& surface_path,
+                                       const PipelineOptions& options, Summary& summary,
+                                       const std::string& stage) {
+  Stopwatch watch;
+  metric::MetricField field = metric::MetricField::load(field_path);
+  summary.set("timing.load_field_s", watch.seconds());
+  summary.set("field", field_path.string());
+  log_line(stage, field_path.string() + ": " + std::to_string(field.tree().size()) + " leaves");
+  SurfaceStage surface = read_and_run_surface(surface_path, options, summary);
+  // The solid must be the one the field was built on: at least inside its octree's root.
+  const Box3 solid = bounding_box(surface.surface.mesh.V);
+  const octree::Frame& frame = field.frame();
+  const Vec3 root_max = frame.origin + Vec3::Constant(frame.root_size);
+  if (solid.empty() || (solid.min.array() < frame.origin.array()).any() ||
+      (solid.max.array() > root_max.array()).any())
+    throw BadInput(surface_path.string() +
+                   ": the surface's bounding box is not inside the octree of " +
+                   field_path.string() + ": not the surface the field was built from");
+  return {std::move(field), std::move(surface)};
 }
 
 }  // namespace octometric::pipeline

@@ -9,6 +9,7 @@
 #include "core/stopwatch.hpp"
 #include "core/summary.hpp"
 #include "curvature/vertex_curvature.hpp"
+#include "metric/field.hpp"
 #include "pipeline/pipeline_options.hpp"
 #include "surface/prepare_surface.hpp"
 
@@ -31,6 +32,20 @@ SurfaceStage read_and_run_surface(const std::filesystem::path& input,
 /// The end of every command, once its files are written into `out`: records input,
 /// threads, timing.write_s (the time on `since_write`), timing.total_s and
 /// memory.peak_rss_mb, writes DIR/summary.json and commits the directory.
+/// A saved field and the surface it was built from: the start of the commands that read
+/// a field (hex, tet).
+struct FieldAndSurface {
+  metric::MetricField field;
+  SurfaceStage surface;
+};
+/// Loads `field_path` (records timing.load_field_s and "field"), then
+/// read_and_run_surface(surface_path), and checks the surface lies inside the field's
+/// octree root: BadInput naming both files otherwise. `stage` tags the progress line.
+FieldAndSurface load_field_and_surface(const std::filesystem::path& field_path,
+                                       const std::filesystem::path& surface_path,
+                                       const PipelineOptions& options, Summary& summary,
+                                       const std::string& stage);
+
 void finish_command(OutputDirectory& out, Summary& summary, const std::filesystem::path& input,
                     const Stopwatch& total, const Stopwatch& since_write);
 

@@ -15,3 +15,9 @@ target_include_directories(bench_hex PRIVATE ${PROJECT_SOURCE_DIR}/apps/octometr
 target_compile_definitions(bench_hex PRIVATE OCTOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_hex PRIVATE octometric::octometric Boost::program_options
                                         octometric_warnings)
+# Size sources and exports; reads the cases' case.ini through the tool's own parser.
+add_executable(bench_sizing bench_sizing.cpp ${PROJECT_SOURCE_DIR}/apps/octometric/command_line.cpp)
+target_include_directories(bench_sizing PRIVATE ${PROJECT_SOURCE_DIR}/apps/octometric)
+target_compile_definitions(bench_sizing PRIVATE OCTOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_sizing PRIVATE octometric::octometric Boost::program_options
+                                           octometric_warnings)
