@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -87,18 +88,30 @@ double first_hit(const spatial::TriangleBVH& bvh, const Vec3& o, const Vec3& d, 
     }
     return false;
   };
-  // Depth-first, the child the ray enters first visited first, boxes entered beyond the
-  // best hit pruned.
+  // Best-first: boxes in order of the ray's entry into them, stopping at the first box
+  // entered beyond the best hit — only boxes the ray enters before the answer are opened.
+  // (A depth-first walk, near child first, opened ~100× more boxes on a 1.55M-triangle
+  // surface: before its first hit every box the whole ray crosses is a candidate.)
   struct Entry {
-    Index node;
     double t;
+    Index node;
+    bool operator>(const Entry& o) const { return t > o.t || (t == o.t && node > o.node); }
   };
-  std::array<Entry, kStackSize> stack;
-  int top = 0;
-  stack[top++] = {0, ray_box(o, d, nodes[0].box, slack)};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (!(e.t <= best)) continue;
+  thread_local std::vector<Entry> heap;
+  heap.clear();
+  auto push = [&](Index node) {
+    const double t = ray_box(o, d, nodes[size_t(node)].box, slack);
+    if (t <= best) {
+      heap.push_back({t, node});
+      std::push_heap(heap.begin(), heap.end(), std::greater<>{});
+    }
+  };
+  push(0);
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>{});
+    const Entry e = heap.back();
+    heap.pop_back();
+    if (!(e.t <= best)) break;  // every box left is entered beyond the best hit
     const auto& n = nodes[size_t(e.node)];
     if (n.count > 0) {
       for (Index k = n.first; k < n.first + n.count; ++k) {
@@ -109,13 +122,8 @@ double first_hit(const spatial::TriangleBVH& bvh, const Vec3& o, const Vec3& d, 
       }
       continue;
     }
-    const Entry l{n.first, ray_box(o, d, nodes[size_t(n.first)].box, slack)};
-    const Entry r{n.first + 1, ray_box(o, d, nodes[size_t(n.first + 1)].box, slack)};
-    const bool left_first = l.t <= r.t;
-    const Entry& near = left_first ? l : r;
-    const Entry& far = left_first ? r : l;
-    if (far.t <= best) stack[top++] = far;
-    if (near.t <= best) stack[top++] = near;
+    push(n.first);
+    push(n.first + 1);
   }
   return best;
 }
