@@ -7,7 +7,8 @@
 // formats run to gigabytes), with peak RSS.
 //   bench_sizing [--inputs FILE[=INI],FILE[=INI],... (cases/wj-narrow/input.stl with its
 //                 case.ini, and ../shared/models/horse_loop2_1m5.ply when present)]
-//                [--no-exports] [--quick] [--out FILE (bench_sizing.json)]
+//                [--no-exports] [--no-proximity] [--quick] [--out FILE (bench_sizing.json)]
+// --no-proximity: leave Zhu's proximity function out (and out of the all-sources metric).
 // --quick: cases/wj-wide only, no exports (a check that the driver works).
 #include <omp.h>
 #include <unistd.h>
@@ -60,7 +61,7 @@ json zhu_json(const sizing::ZhuSourceReport& r) {
 }
 
 json bench_input(const Input& input, const pipeline::PipelineOptions& base, bool exports,
-                 const std::filesystem::path& scratch) {
+                 bool proximity, const std::filesystem::path& scratch) {
   json r;
   r["input"] = input.file.filename().string();
   Summary summary;
@@ -102,7 +103,7 @@ json bench_input(const Input& input, const pipeline::PipelineOptions& base, bool
     sizing::curvature_size_field(lattice, inputs, zhu, &rep);
     z["curvature"] = zhu_json(rep);
   }
-  {
+  if (proximity) {
     sizing::ZhuSourceReport rep;
     sizing::proximity_size_field(lattice, inputs, zhu, &rep);
     z["proximity"] = zhu_json(rep);
@@ -143,7 +144,8 @@ json bench_input(const Input& input, const pipeline::PipelineOptions& base, bool
   r["metric_plain_s"] = w.seconds();
   pipeline::PipelineOptions all = base;
   all.sizing.zhu = zhu;
-  all.sizing.zhu.curvature = all.sizing.zhu.proximity = true;
+  all.sizing.zhu.curvature = true;
+  all.sizing.zhu.proximity = proximity;
   all.sizing.quadros.skeleton_sources = all.sizing.quadros.curvature_sources =
       all.sizing.quadros.curve_sources = true;
   Summary with;
@@ -187,13 +189,15 @@ int main(int argc, char** argv) {
       {root / "cases/wj-narrow/input.stl", root / "cases/wj-narrow/case.ini"}};
   const auto horse = root / "../shared/models/horse_loop2_1m5.ply";
   if (std::filesystem::exists(horse)) inputs.push_back({horse, {}});
-  bool exports = true;
+  bool exports = true, proximity = true;
   std::string out_path = "bench_sizing.json";
   std::vector<std::string> args(argv + 1, argv + argc);
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& key = args[i];
     if (key == "--no-exports") {
       exports = false;
+    } else if (key == "--no-proximity") {
+      proximity = false;
     } else if (key == "--quick") {
       inputs = {{root / "cases/wj-wide/input.stl", root / "cases/wj-wide/case.ini"}};
       exports = false;
@@ -228,7 +232,8 @@ int main(int argc, char** argv) {
     try {
       const auto inv = app::parse_command_line(int(cargv.size()), cargv.data());
       const bool first = &input == &inputs.front();
-      one = in_child([&] { return bench_input(input, inv.options, exports && first, scratch); });
+      one = in_child(
+          [&] { return bench_input(input, inv.options, exports && first, proximity, scratch); });
     } catch (const std::exception& e) {
       one["error"] = e.what();
     }
