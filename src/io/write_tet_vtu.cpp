@@ -1,6 +1,5 @@
 #include "io/write_tet_vtu.hpp"
 
-#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkIdTypeArray.h>
@@ -48,14 +47,7 @@ void write_tet_vtu(const std::filesystem::path& path, const Points& V, const Tet
   for (size_t t = 0; t < n; ++t)
     for (int c = 0; c < 4; ++c)
       connectivity->SetValue(vtkIdType(4 * t + size_t(c)), vtkIdType(T(Eigen::Index(t), c)));
-  vtkNew<vtkIdTypeArray> offsets;
-  offsets->SetNumberOfValues(vtkIdType(n + 1));
-  for (size_t i = 0; i <= n; ++i) offsets->SetValue(vtkIdType(i), vtkIdType(4 * i));
-  vtkNew<vtkCellArray> cells;
-  cells->SetData(offsets, connectivity);
-  vtkNew<vtkUnstructuredGrid> grid;
-  grid->SetPoints(points);
-  grid->SetCells(VTK_TETRA, cells);
+  const auto grid = detail::single_type_grid(points, connectivity, VTK_TETRA, 4);
   detail::add_cell_fields(*grid->GetCellData(), cell_fields, n);
   detail::add_cell_fields(*grid->GetPointData(), point_fields, size_t(V.rows()));
 

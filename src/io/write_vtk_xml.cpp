@@ -52,21 +52,27 @@ void add_cell_fields(vtkDataSetAttributes& cell_data, const std::vector<CellFiel
   }
 }
 
-vtkSmartPointer<vtkUnstructuredGrid> hexahedron_grid(vtkPoints* points,
-                                                     vtkIdTypeArray* connectivity) {
-  const vtkIdType n = connectivity->GetNumberOfValues() / 8;
+vtkSmartPointer<vtkUnstructuredGrid> single_type_grid(vtkPoints* points,
+                                                      vtkIdTypeArray* connectivity, int cell_type,
+                                                      int corners) {
+  const vtkIdType n = connectivity->GetNumberOfValues() / corners;
   vtkNew<vtkIdTypeArray> offsets;
   offsets->SetNumberOfValues(n + 1);
-  for (vtkIdType i = 0; i <= n; ++i) offsets->SetValue(i, 8 * i);
+  for (vtkIdType i = 0; i <= n; ++i) offsets->SetValue(i, corners * i);
   vtkNew<vtkCellArray> cells;
   cells->SetData(offsets, connectivity);
   vtkNew<vtkUnsignedCharArray> types;
   types->SetNumberOfValues(n);
-  types->FillValue(VTK_HEXAHEDRON);
+  types->FillValue(static_cast<unsigned char>(cell_type));
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
   grid->SetPoints(points);
   grid->SetCells(types, cells);
   return grid;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> hexahedron_grid(vtkPoints* points,
+                                                     vtkIdTypeArray* connectivity) {
+  return single_type_grid(points, connectivity, VTK_HEXAHEDRON, 8);
 }
 
 }  // namespace octometric::io::detail

@@ -25,6 +25,12 @@ void write_vtk_xml(vtkXMLWriter& writer, vtkDataObject* data, const std::filesys
 void add_cell_fields(vtkDataSetAttributes& cell_data, const std::vector<CellField>& fields,
                      size_t cells);
 
+/// An unstructured grid of cells of one VTK type with `corners` points each:
+/// `connectivity` holds `corners` point ids per cell, VTK order.
+vtkSmartPointer<vtkUnstructuredGrid> single_type_grid(vtkPoints* points,
+                                                      vtkIdTypeArray* connectivity, int cell_type,
+                                                      int corners);
+
 /// An unstructured grid of hexahedra: `connectivity` holds 8 point ids per cell, VTK order.
 vtkSmartPointer<vtkUnstructuredGrid> hexahedron_grid(vtkPoints* points,
                                                      vtkIdTypeArray* connectivity);
