@@ -284,56 +284,54 @@ std::vector<std::uint8_t> boundary_vertices(const surface::TriangleMesh& mesh,
   return boundary;
 }
 
-}  // namespace
+// Vertex normal: the face normals with Max's weights (see FaceGeometry), unit, or zero
+// for a vertex of no non-degenerate face.
+Vec3 average_normal(const VertexFaces& vf, const FaceGeometry& geometry, Index v) {
+  Vec3 n = Vec3::Zero();
+  for (std::size_t k = vf.offset[std::size_t(v)], end = vf.offset[std::size_t(v) + 1]; k < end;
+       ++k) {
+    const auto f = std::size_t(vf.face[k]);
+    n += geometry.weight[f][vf.corner[k]] * geometry.normal[f];
+  }
+  const double len = n.norm();
+  return len > 0 && std::isfinite(len) ? Vec3(n / len) : Vec3(Vec3::Zero());
+}
 
-VertexCurvature estimate_curvatures(const surface::TriangleMesh& mesh, const Options& options) {
-  options.validate();
-  const Index nv = mesh.num_vertices(), nf = mesh.num_triangles();
-  const VertexFaces vf = vertex_faces(mesh);
-  FaceGeometry geometry = face_geometry(mesh, mean_edge_length(mesh, vf));
-  auto incident = [&](Index v) {
-    struct Range {
-      std::size_t first, last;
-    };
-    return Range{vf.offset[std::size_t(v)], vf.offset[std::size_t(v) + 1]};
-  };
+// The per-face and per-vertex tensors of the estimate, over the current vertex normals;
+// each update rewrites only its own face's or vertex's entries.
+struct TensorEstimate {
+  const surface::TriangleMesh& mesh;
+  const VertexFaces& vf;
+  const FaceGeometry& geometry;
+  const Points& normal;                 ///< #V by 3 vertex normals
+  std::vector<Sym3> tensor;             ///< #F, world coordinates
+  std::vector<std::uint8_t> tensor_ok;  ///< #F: tensor is defined
+  std::vector<Sym2> vertex_tensor;      ///< #V, in the vertex basis (b1, b2)
+  std::vector<double> vertex_area;      ///< #V: total mixed Voronoi weight
 
-  VertexCurvature out;
-  out.normal.setZero(nv, 3);
-  out.k1.setZero(nv);
-  out.k2.setZero(nv);
-  out.t1.setZero(nv, 3);
-  out.t2.setZero(nv, 3);
+  TensorEstimate(const surface::TriangleMesh& m, const VertexFaces& faces, const FaceGeometry& g,
+                 const Points& n)
+      : mesh(m),
+        vf(faces),
+        geometry(g),
+        normal(n),
+        tensor(std::size_t(m.num_triangles())),
+        tensor_ok(std::size_t(m.num_triangles())),
+        vertex_tensor(std::size_t(m.num_vertices())),
+        vertex_area(std::size_t(m.num_vertices()), 0.0) {}
 
-  // Vertex normals: face normals with Max's weights (see FaceGeometry).
-  auto average_normal = [&](Index v) {
-    Vec3 n = Vec3::Zero();
-    for (auto [k, end] = incident(v); k < end; ++k) {
-      const auto f = std::size_t(vf.face[k]);
-      n += geometry.weight[f][vf.corner[k]] * geometry.normal[f];
-    }
-    const double len = n.norm();
-    return len > 0 && std::isfinite(len) ? Vec3(n / len) : Vec3(Vec3::Zero());
-  };
-#pragma omp parallel for schedule(static)
-  for (Index v = 0; v < nv; ++v) out.normal.row(v) = average_normal(v).transpose();
-
-  std::vector<Sym3> tensor(static_cast<std::size_t>(nf));
-  std::vector<std::uint8_t> tensor_ok(static_cast<std::size_t>(nf));
-  auto update_face = [&](Index f) {
+  // Face f's second fundamental form from the normal differences along its edges
+  // (Rusinkiewicz 2004, eq. 3).
+  void update_face(Index f) {
     tensor_ok[std::size_t(f)] =
-        face_tensor(mesh, out.normal, f, geometry.normal[std::size_t(f)], tensor[std::size_t(f)]);
-  };
-#pragma omp parallel for schedule(static)
-  for (Index f = 0; f < nf; ++f) update_face(f);
+        face_tensor(mesh, normal, f, geometry.normal[std::size_t(f)], tensor[std::size_t(f)]);
+  }
 
-  // Per-vertex tensor in the vertex basis (b1, b2): face tensors restricted to the face
+  // Vertex v's tensor in its basis (b1, b2): the face tensors restricted to the face
   // plane, carried into the vertex tangent plane by the minimal rotation n_f -> n_v,
-  // weighted by the vertex's mixed Voronoi area in the face.
-  std::vector<Sym2> vertex_tensor(static_cast<std::size_t>(nv));
-  std::vector<double> vertex_area(static_cast<std::size_t>(nv), 0.0);
-  auto update_vertex = [&](Index v) {
-    const Vec3 n = out.normal.row(v).transpose();
+  // weighted by the vertex's mixed Voronoi area in the face (Rusinkiewicz 2004).
+  void update_vertex(Index v) {
+    const Vec3 n = normal.row(v).transpose();
     vertex_tensor[std::size_t(v)] = {};
     vertex_area[std::size_t(v)] = 0;
     if (n.squaredNorm() == 0) return;
@@ -341,7 +339,8 @@ VertexCurvature estimate_curvatures(const surface::TriangleMesh& mesh, const Opt
     tangent_basis(n, b1, b2);
     Sym2 sum;
     double weight = 0;
-    for (auto [k, end] = incident(v); k < end; ++k) {
+    for (std::size_t k = vf.offset[std::size_t(v)], end = vf.offset[std::size_t(v) + 1]; k < end;
+         ++k) {
       const auto f = std::size_t(vf.face[k]);
       if (!tensor_ok[f]) continue;
       Vec3 x1 = b1, x2 = b2;
@@ -357,128 +356,151 @@ VertexCurvature estimate_curvatures(const surface::TriangleMesh& mesh, const Opt
     if (weight > 0)
       vertex_tensor[std::size_t(v)] = {sum.a / weight, sum.b / weight, sum.c / weight};
     vertex_area[std::size_t(v)] = weight;
-  };
-#pragma omp parallel for schedule(static)
-  for (Index v = 0; v < nv; ++v) update_vertex(v);
+  }
+};
 
-  // Boundary normals. The fan of a boundary vertex is one-sided, so its average normal is
-  // tilted toward the interior by O(h κ), which the edge normal differences turn into an
-  // O(1) error of κ across the boundary (-44% on a sphere cap). Predict that tilt from the
-  // vertex's osculating paraboloid (current normal and tensor), rotate the measured
-  // average back by it and re-estimate the faces and vertices nearby; a fixed point
-  // iteration, contracting by about the relative error of the tensor at each pass.
+// The vertices on an open edge, the faces touching them, and those faces' vertices: what
+// the boundary normal correction rewrites.
+struct BoundaryRegion {
+  std::vector<Index> boundary, faces, vertices;  ///< ascending
+};
+
+BoundaryRegion boundary_region(const surface::TriangleMesh& mesh, const VertexFaces& vf) {
+  const Index nv = mesh.num_vertices(), nf = mesh.num_triangles();
   const std::vector<std::uint8_t> boundary = boundary_vertices(mesh, vf);
-  std::vector<Index> boundary_list, face_list, vertex_list;
+  BoundaryRegion r;
   for (Index v = 0; v < nv; ++v)
-    if (boundary[std::size_t(v)]) boundary_list.push_back(v);
-  if (!boundary_list.empty()) {
+    if (boundary[std::size_t(v)]) r.boundary.push_back(v);
+  if (!r.boundary.empty()) {
     std::vector<std::uint8_t> near(static_cast<std::size_t>(nv), 0);
     for (Index f = 0; f < nf; ++f)
       if (boundary[std::size_t(mesh.F(f, 0))] || boundary[std::size_t(mesh.F(f, 1))] ||
           boundary[std::size_t(mesh.F(f, 2))]) {
-        face_list.push_back(f);
+        r.faces.push_back(f);
         for (int c = 0; c < 3; ++c) near[std::size_t(mesh.F(f, c))] = 1;
       }
     for (Index v = 0; v < nv; ++v)
-      if (near[std::size_t(v)]) vertex_list.push_back(v);
+      if (near[std::size_t(v)]) r.vertices.push_back(v);
   }
-  auto refined_normal = [&](Index v) -> Vec3 {
-    const Vec3 measured = average_normal(v);
-    const Vec3 n = out.normal.row(v).transpose();
-    if (n.squaredNorm() == 0 || vertex_area[std::size_t(v)] == 0) return measured;
-    Vec3 b1, b2;
-    tangent_basis(n, b1, b2);
-    const Sym2& t = vertex_tensor[std::size_t(v)];
-    const Vec3 p = mesh.vertex(v);
-    auto lift = [&](const Vec3& q) {  // q on the paraboloid, n·x = -x_tᵀ S x_t / 2
-      const Vec3 d = q - p;
-      const double x = d.dot(b1), y = d.dot(b2);
-      return Vec3(x * b1 + y * b2 - 0.5 * (t.a * x * x + 2 * t.b * x * y + t.c * y * y) * n);
-    };
-    Vec3 predicted = Vec3::Zero();
-    for (auto [k, end] = incident(v); k < end; ++k) {
-      const auto f = std::size_t(vf.face[k]);
-      const int c = vf.corner[k];
-      const Vec3 face =
-          lift(mesh.corner(Index(f), (c + 1) % 3)).cross(lift(mesh.corner(Index(f), (c + 2) % 3)));
-      const double len = face.norm();
-      if (len > 0) predicted += geometry.weight[f][std::size_t(c)] * (face / len);
-    }
-    const double len = predicted.norm();
-    if (!(len > 0) || !std::isfinite(len)) return measured;
-    predicted /= len;
-    // Trust the prediction only for a tilt of a few tens of degrees (coarse or odd fans).
-    if (predicted.dot(n) < 0.9) return measured;
-    // Rotation taking `predicted` to n, applied to `measured`.
-    const Vec3 s = predicted + n;
-    const Vec3 r =
-        measured + 2 * predicted.dot(measured) * n - (s.dot(measured) / (1 + predicted.dot(n))) * s;
-    return r.normalized();
+  return r;
+}
+
+// A boundary vertex's measured average normal rotated back by the tilt its one-sided fan
+// gives it, the tilt predicted from the vertex's osculating paraboloid (current normal
+// and tensor); the measured normal when the prediction cannot be trusted.
+Vec3 refined_normal(const TensorEstimate& est, Index v) {
+  const surface::TriangleMesh& mesh = est.mesh;
+  const VertexFaces& vf = est.vf;
+  const Vec3 measured = average_normal(vf, est.geometry, v);
+  const Vec3 n = est.normal.row(v).transpose();
+  if (n.squaredNorm() == 0 || est.vertex_area[std::size_t(v)] == 0) return measured;
+  Vec3 b1, b2;
+  tangent_basis(n, b1, b2);
+  const Sym2& t = est.vertex_tensor[std::size_t(v)];
+  const Vec3 p = mesh.vertex(v);
+  auto lift = [&](const Vec3& q) {  // q on the paraboloid, n·x = -x_tᵀ S x_t / 2
+    const Vec3 d = q - p;
+    const double x = d.dot(b1), y = d.dot(b2);
+    return Vec3(x * b1 + y * b2 - 0.5 * (t.a * x * x + 2 * t.b * x * y + t.c * y * y) * n);
   };
-  // Stops when no normal moves by more than 1e-6 (the max is exact, hence deterministic).
+  Vec3 predicted = Vec3::Zero();
+  for (std::size_t k = vf.offset[std::size_t(v)], end = vf.offset[std::size_t(v) + 1]; k < end;
+       ++k) {
+    const auto f = std::size_t(vf.face[k]);
+    const int c = vf.corner[k];
+    const Vec3 face =
+        lift(mesh.corner(Index(f), (c + 1) % 3)).cross(lift(mesh.corner(Index(f), (c + 2) % 3)));
+    const double len = face.norm();
+    if (len > 0) predicted += est.geometry.weight[f][std::size_t(c)] * (face / len);
+  }
+  const double len = predicted.norm();
+  if (!(len > 0) || !std::isfinite(len)) return measured;
+  predicted /= len;
+  // Trust the prediction only for a tilt of a few tens of degrees (coarse or odd fans).
+  if (predicted.dot(n) < 0.9) return measured;
+  // Rotation taking `predicted` to n, applied to `measured`.
+  const Vec3 s = predicted + n;
+  const Vec3 r =
+      measured + 2 * predicted.dot(measured) * n - (s.dot(measured) / (1 + predicted.dot(n))) * s;
+  return r.normalized();
+}
+
+// Boundary normals. The fan of a boundary vertex is one-sided, so its average normal is
+// tilted toward the interior by O(h κ), which the edge normal differences turn into an
+// O(1) error of κ across the boundary (-44% on a sphere cap). Each pass rotates the
+// measured normals back by the predicted tilt (refined_normal) and re-estimates the
+// faces and vertices nearby; a fixed point iteration, contracting by about the relative
+// error of the tensor at each pass. Stops when no normal moves by more than 1e-6 (the max
+// is exact, hence deterministic).
+void correct_boundary_normals(const BoundaryRegion& region, Points& normal, TensorEstimate& est) {
   constexpr int max_boundary_passes = 8;
-  for (int pass = 0; pass < max_boundary_passes && !boundary_list.empty(); ++pass) {
-    std::vector<Vec3> refined(boundary_list.size());
+  const std::vector<Index>& boundary = region.boundary;
+  for (int pass = 0; pass < max_boundary_passes && !boundary.empty(); ++pass) {
+    std::vector<Vec3> refined(boundary.size());
     double largest_move = 0;
 #pragma omp parallel for schedule(static) reduction(max : largest_move)
-    for (std::size_t i = 0; i < boundary_list.size(); ++i) {
-      refined[i] = refined_normal(boundary_list[i]);
-      largest_move = std::max(largest_move,
-                              (refined[i] - out.normal.row(boundary_list[i]).transpose()).norm());
+    for (std::size_t i = 0; i < boundary.size(); ++i) {
+      refined[i] = refined_normal(est, boundary[i]);
+      largest_move =
+          std::max(largest_move, (refined[i] - normal.row(boundary[i]).transpose()).norm());
     }
-    for (std::size_t i = 0; i < boundary_list.size(); ++i)
-      out.normal.row(boundary_list[i]) = refined[i].transpose();
+    for (std::size_t i = 0; i < boundary.size(); ++i)
+      normal.row(boundary[i]) = refined[i].transpose();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < face_list.size(); ++i) update_face(face_list[i]);
+    for (std::size_t i = 0; i < region.faces.size(); ++i) est.update_face(region.faces[i]);
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < vertex_list.size(); ++i) update_vertex(vertex_list[i]);
+    for (std::size_t i = 0; i < region.vertices.size(); ++i) est.update_vertex(region.vertices[i]);
     if (largest_move < 1e-6) break;
   }
-  tensor = {};
-  tensor_ok = {};
-  geometry = {};
+}
 
-  // Optional smoothing: `smoothing_rings` passes of area-weighted averaging over the
-  // 1-ring, each neighbour tensor carried into the vertex frame first; the support of
-  // the result is the smoothing_rings-ring neighbourhood.
-  if (options.smoothing_rings > 0) {
-    std::vector<std::size_t> offset;
-    std::vector<Index> neighbour;
-    vertex_neighbours(mesh, vf, offset, neighbour);
-    std::vector<Sym2> next(static_cast<std::size_t>(nv));
-    for (int pass = 0; pass < options.smoothing_rings; ++pass) {
+// Optional smoothing: `rings` passes of area-weighted averaging over the 1-ring, each
+// neighbour tensor carried into the vertex frame first; the support of the result is
+// the rings-ring neighbourhood.
+void smooth_vertex_tensors(const surface::TriangleMesh& mesh, const VertexFaces& vf,
+                           const Points& normal, const std::vector<double>& vertex_area, int rings,
+                           std::vector<Sym2>& vertex_tensor) {
+  const Index nv = mesh.num_vertices();
+  std::vector<std::size_t> offset;
+  std::vector<Index> neighbour;
+  vertex_neighbours(mesh, vf, offset, neighbour);
+  std::vector<Sym2> next(static_cast<std::size_t>(nv));
+  for (int pass = 0; pass < rings; ++pass) {
 #pragma omp parallel for schedule(static)
-      for (Index v = 0; v < nv; ++v) {
-        const double own = vertex_area[std::size_t(v)];
-        next[std::size_t(v)] = vertex_tensor[std::size_t(v)];
-        if (!(own > 0)) continue;
-        const Vec3 n = out.normal.row(v).transpose();
-        Vec3 b1, b2;
-        tangent_basis(n, b1, b2);
-        const Sym2& t = vertex_tensor[std::size_t(v)];
-        Sym2 sum{own * t.a, own * t.b, own * t.c};
-        double weight = own;
-        for (std::size_t k = offset[std::size_t(v)]; k < offset[std::size_t(v) + 1]; ++k) {
-          const Index w = neighbour[k];
-          const double aw = vertex_area[std::size_t(w)];
-          if (!(aw > 0)) continue;
-          const Vec3 nw = out.normal.row(w).transpose();
-          Vec3 w1, w2;
-          tangent_basis(nw, w1, w2);
-          Sym2 moved;
-          if (!transfer(vertex_tensor[std::size_t(w)], nw, w1, w2, n, b1, b2, moved)) continue;
-          sum.a += aw * moved.a;
-          sum.b += aw * moved.b;
-          sum.c += aw * moved.c;
-          weight += aw;
-        }
-        next[std::size_t(v)] = {sum.a / weight, sum.b / weight, sum.c / weight};
+    for (Index v = 0; v < nv; ++v) {
+      const double own = vertex_area[std::size_t(v)];
+      next[std::size_t(v)] = vertex_tensor[std::size_t(v)];
+      if (!(own > 0)) continue;
+      const Vec3 n = normal.row(v).transpose();
+      Vec3 b1, b2;
+      tangent_basis(n, b1, b2);
+      const Sym2& t = vertex_tensor[std::size_t(v)];
+      Sym2 sum{own * t.a, own * t.b, own * t.c};
+      double weight = own;
+      for (std::size_t k = offset[std::size_t(v)]; k < offset[std::size_t(v) + 1]; ++k) {
+        const Index w = neighbour[k];
+        const double aw = vertex_area[std::size_t(w)];
+        if (!(aw > 0)) continue;
+        const Vec3 nw = normal.row(w).transpose();
+        Vec3 w1, w2;
+        tangent_basis(nw, w1, w2);
+        Sym2 moved;
+        if (!transfer(vertex_tensor[std::size_t(w)], nw, w1, w2, n, b1, b2, moved)) continue;
+        sum.a += aw * moved.a;
+        sum.b += aw * moved.b;
+        sum.c += aw * moved.c;
+        weight += aw;
       }
-      vertex_tensor.swap(next);
+      next[std::size_t(v)] = {sum.a / weight, sum.b / weight, sum.c / weight};
     }
+    vertex_tensor.swap(next);
   }
+}
 
-  // Principal curvatures and directions of [a b; b c] in closed form.
+// Principal curvatures and directions of each vertex tensor [a b; b c] in closed form,
+// k1 the one of larger magnitude; vertices with a zero normal are left at zero.
+void principal_curvatures(const std::vector<Sym2>& vertex_tensor, VertexCurvature& out) {
+  const Index nv = Index(out.normal.rows());
 #pragma omp parallel for schedule(static)
   for (Index v = 0; v < nv; ++v) {
     const Vec3 n = out.normal.row(v).transpose();
@@ -505,6 +527,39 @@ VertexCurvature estimate_curvatures(const surface::TriangleMesh& mesh, const Opt
     out.t1.row(v) = d1.transpose();
     out.t2.row(v) = n.cross(d1).transpose();
   }
+}
+
+}  // namespace
+
+VertexCurvature estimate_curvatures(const surface::TriangleMesh& mesh, const Options& options) {
+  options.validate();
+  const Index nv = mesh.num_vertices(), nf = mesh.num_triangles();
+  const VertexFaces vf = vertex_faces(mesh);
+  VertexCurvature out;
+  out.normal.setZero(nv, 3);
+  out.k1.setZero(nv);
+  out.k2.setZero(nv);
+  out.t1.setZero(nv, 3);
+  out.t2.setZero(nv, 3);
+  std::vector<Sym2> vertex_tensor;
+  std::vector<double> vertex_area;
+  {
+    const FaceGeometry geometry = face_geometry(mesh, mean_edge_length(mesh, vf));
+#pragma omp parallel for schedule(static)
+    for (Index v = 0; v < nv; ++v) out.normal.row(v) = average_normal(vf, geometry, v).transpose();
+    TensorEstimate est(mesh, vf, geometry, out.normal);
+#pragma omp parallel for schedule(static)
+    for (Index f = 0; f < nf; ++f) est.update_face(f);
+#pragma omp parallel for schedule(static)
+    for (Index v = 0; v < nv; ++v) est.update_vertex(v);
+    correct_boundary_normals(boundary_region(mesh, vf), out.normal, est);
+    vertex_tensor = std::move(est.vertex_tensor);
+    vertex_area = std::move(est.vertex_area);
+  }  // the face tensors and the face geometry are freed here
+  if (options.smoothing_rings > 0)
+    smooth_vertex_tensors(mesh, vf, out.normal, vertex_area, options.smoothing_rings,
+                          vertex_tensor);
+  principal_curvatures(vertex_tensor, out);
   return out;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Per-vertex differential geometry of a triangle mesh (DESIGN.md stage 2).
+// Per-vertex differential geometry of a triangle mesh (doc/design.md §2).
 #include <vector>
 
 #include "core/types.hpp"

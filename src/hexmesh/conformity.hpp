@@ -1,6 +1,6 @@
 #pragma once
-// Conformity and validity scan of an all-hex mesh (DESIGN.md stage 8: "check conformity
-// and validity after each step"): every quad shared by at most two hexes, the two seeing
+// Conformity and validity scan of an all-hex mesh (doc/design.md §8: check conformity
+// and validity after each step): every quad shared by at most two hexes, the two seeing
 // it in opposite orientations, the mesh's boundary made only of quads on the grid's box,
 // no degenerate or duplicated hexes, no unused vertex; and the hexes whose smallest
 // corner scaled Jacobian is ≤ 0. O(#H log #H) (build_faces plus one sort), parallel

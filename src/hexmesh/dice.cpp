@@ -62,29 +62,37 @@ LatticePoint lattice_point(int i, int j, int k) {
           edge_between(corner_at(lo[0], lo[1], lo[2]), corner_at(hi[0], hi[1], hi[2]))};
 }
 
-}  // namespace
+// Each hex's 12 edges as (low id << 32 | high id) keys, and the unique ones sorted: the
+// build_edges order.
+struct EdgeKeys {
+  std::vector<std::uint64_t> of_hex;  ///< #H × 12
+  std::vector<std::uint64_t> sorted;  ///< #E
+};
 
-void dice(HexMesh& mesh) {
-  const Index nv = mesh.vertices(), nh = mesh.hexes();
-
-  // Unique edges, sorted (a < b): the build_edges order.
-  std::vector<std::uint64_t> keys(size_t(nh) * 12);
+EdgeKeys edge_keys(const HexMesh& mesh) {
+  const Index nh = mesh.hexes();
+  EdgeKeys k;
+  k.of_hex.resize(size_t(nh) * 12);
   const auto key = [](Index a, Index b) {
     if (a > b) std::swap(a, b);
     return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
   };
   for (Index h = 0; h < nh; ++h)
     for (int e = 0; e < 12; ++e)
-      keys[size_t(h) * 12 + size_t(e)] = key(mesh.H(h, kHexEdge[e][0]), mesh.H(h, kHexEdge[e][1]));
-  std::vector<std::uint64_t> edges = keys;
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  const Index ne = Index(edges.size());
-  const HexFaces faces = build_faces(mesh);
-  const Index nq = Index(faces.quad.rows());
+      k.of_hex[size_t(h) * 12 + size_t(e)] =
+          key(mesh.H(h, kHexEdge[e][0]), mesh.H(h, kHexEdge[e][1]));
+  k.sorted = k.of_hex;
+  std::sort(k.sorted.begin(), k.sorted.end());
+  k.sorted.erase(std::unique(k.sorted.begin(), k.sorted.end()), k.sorted.end());
+  return k;
+}
 
-  HexMesh out;
-  out.box = mesh.box;
+// The diced mesh's vertices: the old ones, then the edge midpoints, the face centres and
+// the hex centres; each new one on the box faces that all its parents are on.
+void diced_vertices(const HexMesh& mesh, const std::vector<std::uint64_t>& edges,
+                    const HexFaces& faces, HexMesh& out) {
+  const Index nv = mesh.vertices(), nh = mesh.hexes();
+  const Index ne = Index(edges.size()), nq = Index(faces.quad.rows());
   out.V.resize(nv + ne + nq + nh, 3);
   out.on_box.resize(size_t(out.V.rows()));
   out.V.topRows(nv) = mesh.V;
@@ -114,12 +122,18 @@ void dice(HexMesh& mesh) {
     out.V.row(nv + ne + nq + h) = 0.125 * sum;
     out.on_box[size_t(nv + ne + nq + h)] = bits;
   }
+}
 
+// The 8 children of each hex (hex h's child c, at corner c, is row 8 h + c), over the
+// vertices of diced_vertices, one level finer.
+void diced_hexes(const HexMesh& mesh, const EdgeKeys& keys, const HexFaces& faces, HexMesh& out) {
+  const Index nv = mesh.vertices(), nh = mesh.hexes();
+  const Index ne = Index(keys.sorted.size()), nq = Index(faces.quad.rows());
   LatticePoint lattice[3][3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) lattice[i][j][k] = lattice_point(i, j, k);
-
+  const std::vector<std::uint64_t>& edges = keys.sorted;
   out.H.resize(8 * nh, 8);
   out.level.resize(size_t(8 * nh));
 #pragma omp parallel for schedule(static) if (nh >= 16384)
@@ -130,7 +144,7 @@ void dice(HexMesh& mesh) {
         case LatticePoint::corner:
           return mesh.H(h, p.local);
         case LatticePoint::edge: {
-          const std::uint64_t k = keys[size_t(h) * 12 + size_t(p.local)];
+          const std::uint64_t k = keys.of_hex[size_t(h) * 12 + size_t(p.local)];
           return nv + Index(std::lower_bound(edges.begin(), edges.end(), k) - edges.begin());
         }
         case LatticePoint::face:
@@ -149,6 +163,17 @@ void dice(HexMesh& mesh) {
       out.level[size_t(row)] = mesh.level[size_t(h)] + 1;
     }
   }
+}
+
+}  // namespace
+
+void dice(HexMesh& mesh) {
+  const EdgeKeys keys = edge_keys(mesh);
+  const HexFaces faces = build_faces(mesh);
+  HexMesh out;
+  out.box = mesh.box;
+  diced_vertices(mesh, keys.sorted, faces, out);
+  diced_hexes(mesh, keys, faces, out);
   mesh = std::move(out);
 }
 

@@ -2,7 +2,7 @@
 // Dicing: every hex split into 8 at its edge midpoints, face centres and centre — the
 // trilinear split of each hex, conformal by construction since neighbours share their
 // edge midpoints and face centres (Tchon §5: the shrink-and-connect mesh "diced in 8";
-// DESIGN.md stage 8).
+// doc/design.md §8).
 //
 // Sizes: #V' = #V + #E + #Q + #H, #H' = 8 #H (for an N³ grid: (2N + 1)³ vertices, 8N³
 // hexes). Numbering, deterministic: the old vertices keep their ids, then one midpoint

@@ -1,5 +1,5 @@
 #pragma once
-// The all-hex mesh of the overlay stage (Tchon §5; DESIGN.md stage 8) on flat arrays:
+// The all-hex mesh of the overlay stage (Tchon §5; doc/design.md §8) on flat arrays:
 // #V by 3 points, #H by 8 hexes in VTK_HEXAHEDRON order (corners 0–3 the bottom face
 // counter-clockwise seen from above, 4–7 the top face above them), a refinement level per
 // hex, and per vertex which faces of the grid's box it lies on (so relocation keeps box

@@ -1,5 +1,5 @@
 #pragma once
-// Figures of an overlay hex mesh for summary.json and the tests (DESIGN.md stage 8):
+// Figures of an overlay hex mesh for summary.json and the tests (doc/design.md §8):
 // element quality (scaled Jacobian, hexmesh/quality.hpp) and metric edge lengths
 // (Tchon Eq. 6, trapezoidal rule) over a subset of the hexes, typically the inside ones.
 #include <cstdint>

@@ -1,19 +1,18 @@
 #include "hexmesh/options.hpp"
 
 #include <cmath>
-#include <sstream>
 
-#include "core/error.hpp"
+#include "core/option_error.hpp"
 
 namespace octometric::hexmesh {
 namespace {
 
-template <typename T>
-[[noreturn]] void bad(const std::string& key, T value, const std::string& range) {
-  std::ostringstream s;
-  s << "--hex." << key << " = " << value << ": must be " << range;
-  throw BadOption(s.str());
-}
+constexpr OptionError bad{"hex"};
+
+constexpr EnumName<InsideTest> kInsideTests[] = {{InsideTest::centroid, "centroid"},
+                                                 {InsideTest::corners, "corners"}};
+constexpr EnumName<metric::Interpolation> kInterpolations[] = {
+    {metric::Interpolation::cell, "cell"}, {metric::Interpolation::log_euclidean, "log-euclidean"}};
 
 // (N + 1)³ vertices and 3N(N + 1)² edges must fit an Index.
 constexpr int kMaxIntervals = 64;
@@ -21,23 +20,19 @@ constexpr int kMaxIntervals = 64;
 }  // namespace
 
 const char* to_string(InsideTest t) {
-  return t == InsideTest::centroid ? "centroid" : "corners";
+  return enum_name(kInsideTests, t);
 }
 
 InsideTest parse_inside_test(const std::string& text) {
-  for (auto t : {InsideTest::centroid, InsideTest::corners})
-    if (text == to_string(t)) return t;
-  throw BadOption("--hex.inside = " + text + ": must be centroid or corners");
+  return parse_enum(kInsideTests, bad, "inside", text);
 }
 
 const char* to_string(metric::Interpolation how) {
-  return how == metric::Interpolation::cell ? "cell" : "log-euclidean";
+  return enum_name(kInterpolations, how);
 }
 
 metric::Interpolation parse_interpolation(const std::string& text) {
-  for (auto how : {metric::Interpolation::cell, metric::Interpolation::log_euclidean})
-    if (text == to_string(how)) return how;
-  throw BadOption("--hex.interpolation = " + text + ": must be cell or log-euclidean");
+  return parse_enum(kInterpolations, bad, "interpolation", text);
 }
 
 void Options::validate() const {

@@ -1,5 +1,5 @@
 #pragma once
-// Options of the overlay hex stage (Tchon §5; DESIGN.md stage 8): the Cartesian grid,
+// Options of the overlay hex stage (Tchon §5; doc/design.md §8): the Cartesian grid,
 // the conformal refinement (hexmesh/refine.hpp) and the spring relocation in the metric
 // (hexmesh/relocate.hpp). Keys `hex.<name>` (dashes for underscores; `refine` is
 // `hex.refine`).

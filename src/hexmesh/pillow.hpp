@@ -2,7 +2,7 @@
 // Pillowing (Mitchell & Tautges, "Pillowing doublets: refining a mesh to ensure that
 // faces share at most one edge", 4th IMR, 1995), the "shrink and connect" step of Tchon,
 // Dompierre & Camarero ("Conformal refinement of all-quadrilateral and all-hexahedral
-// meshes according to an anisotropic metric", 11th IMR, 2002); DESIGN.md stage 8.
+// meshes according to an anisotropic metric", 11th IMR, 2002); doc/design.md §8.
 //
 // The quads between the shrink set S and the rest of the mesh, and S's quads on the grid's
 // box, form S's surface. Each surface vertex gets a copy moved into S, S's hexes are

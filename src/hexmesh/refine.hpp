@@ -1,6 +1,6 @@
 #pragma once
-// Conformal all-hex refinement where the metric asks for it (Tchon §5 and DESIGN.md
-// stage 8; Tchon, Dompierre & Camarero, "Conformal refinement of all-quadrilateral and
+// Conformal all-hex refinement where the metric asks for it (Tchon §5 and doc/design.md
+// §8; Tchon, Dompierre & Camarero, "Conformal refinement of all-quadrilateral and
 // all-hexahedral meshes according to an anisotropic metric", 11th IMR, 2002):
 // `refine` rounds of shrink-and-connect on nested shrink sets, then `dice` splits in 8
 // (Options' refinement fields, hexmesh/options.hpp; keys hex.refine, hex.refine-threshold,

@@ -14,8 +14,8 @@
 // move never falls: so each vertex has its own ω, halved (down to ω/64) whenever its move
 // turns back against its previous one and regrown by 1/4 per iteration (up to ω) while
 // it does not — per vertex, so still deterministic and thread-count independent. With
-// it the water-jacket cases converge to 1e-3 (wj-wide 1,171 iterations, wj-medium 1,748,
-// graded metric, field-derived grid); without it they rocked at 1.5–5 % for 3,000.
+// it the water-jacket cases converge, where without it they rocked (the iteration counts
+// are in doc/benchmarks.md, "Figures moved from headers").
 // Convergence still needs a graded metric: the ungraded one jumps from h_inf outside to
 // the boundary sizes within one leaf (metric.gradation, doc/metric.md).
 // Per iteration: #V metric queries (+ #E·(length_intervals − 1)), O(#E) arithmetic.

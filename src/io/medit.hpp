@@ -1,5 +1,5 @@
 #pragma once
-// Medit files, as MMG reads and writes them (DESIGN.md stage 9): the mesh (.mesh) and a
+// Medit files, as MMG reads and writes them (doc/design.md §9): the mesh (.mesh) and a
 // solution at its vertices (.sol), ASCII, MeshVersionFormatted 2 (double precision).
 //
 //   .mesh: MeshVersionFormatted 2 / Dimension 3 / Vertices n, then n × "x y z ref" /

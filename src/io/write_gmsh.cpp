@@ -67,6 +67,24 @@ void write_data_section(std::string& buf, std::ostream& out, const char* section
   buf += '\n';
 }
 
+// The opening of a $Nodes or $Elements section holding `count` entities in one block
+// (none when count is 0): the section line, "<blocks> <count> <min tag> <max tag>" with
+// tags 1..count, then for count > 0 the block's header, `block` ("3 1 0 ": entity dim 3,
+// tag 1, not parametric; "3 1 4 ": entity dim 3, tag 1, 4-node tets) and the count.
+void begin_single_block(std::string& buf, const char* section, long long count, const char* block) {
+  buf += section;
+  buf += count > 0 ? "1 " : "0 ";
+  append(buf, count);
+  buf += count > 0 ? " 1 " : " 0 ";
+  append(buf, count);
+  buf += '\n';
+  if (count > 0) {
+    buf += block;
+    append(buf, count);
+    buf += '\n';
+  }
+}
+
 }  // namespace
 
 void write_gmsh_pos(const std::filesystem::path& path, const octree::TetMesh& mesh,
@@ -130,16 +148,8 @@ void write_gmsh_msh(const std::filesystem::path& path, const octree::TetMesh& me
     buf += " 0 0\n$EndEntities\n";
 
     // One block (entity dim 3, tag 1, not parametric): the tags, then the coordinates.
-    buf += "$Nodes\n";
-    buf += nodes > 0 ? "1 " : "0 ";
-    append(buf, nodes);
-    buf += nodes > 0 ? " 1 " : " 0 ";
-    append(buf, nodes);
-    buf += '\n';
+    begin_single_block(buf, "$Nodes\n", nodes, "3 1 0 ");
     if (nodes > 0) {
-      buf += "3 1 0 ";
-      append(buf, nodes);
-      buf += '\n';
       for (long long i = 1; i <= nodes; ++i) {
         append(buf, i);
         buf += '\n';
@@ -157,16 +167,8 @@ void write_gmsh_msh(const std::filesystem::path& path, const octree::TetMesh& me
     }
     buf += "$EndNodes\n";
 
-    buf += "$Elements\n";
-    buf += tets > 0 ? "1 " : "0 ";
-    append(buf, tets);
-    buf += tets > 0 ? " 1 " : " 0 ";
-    append(buf, tets);
-    buf += '\n';
+    begin_single_block(buf, "$Elements\n", tets, "3 1 4 ");
     if (tets > 0) {
-      buf += "3 1 4 ";
-      append(buf, tets);
-      buf += '\n';
       for (long long e = 0; e < tets; ++e) {
         append(buf, e + 1);
         for (const Index v : mesh.tets[size_t(e)]) {

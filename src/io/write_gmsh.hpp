@@ -1,5 +1,5 @@
 #pragma once
-// Gmsh exports of a field carried on a tetrahedral background mesh (DESIGN.md stage 9),
+// Gmsh exports of a field carried on a tetrahedral background mesh (doc/design.md §9),
 // usable as a Gmsh background field:
 //
 //   Merge "field.msh";     // or "field.pos"

@@ -1,5 +1,5 @@
 #pragma once
-// Writes an all-hex mesh (the overlay mesh of the hex stage, DESIGN.md stage 8) as a VTK
+// Writes an all-hex mesh (the overlay mesh of the hex stage, doc/design.md §8) as a VTK
 // XML unstructured grid for ParaView: #V points, one VTK_HEXAHEDRON per row of H (corners
 // in VTK order, as hexmesh::HexMesh keeps them), and any number of per-hex cell arrays
 // (scaled Jacobian, inside flag, refinement level, ...). Written atomically (temporary

@@ -7,6 +7,8 @@
 #include <vtkNew.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <algorithm>
+#include <string>
 #include <system_error>
 
 #include "core/error.hpp"
@@ -68,6 +70,32 @@ vtkSmartPointer<vtkUnstructuredGrid> single_type_grid(vtkPoints* points,
   grid->SetPoints(points);
   grid->SetCells(types, cells);
   return grid;
+}
+
+void check_field_sizes(const std::vector<CellField>& fields, size_t n, const char* who,
+                       const char* what) {
+  for (const auto& f : fields)
+    if (f.values.size() != n * size_t(f.components))
+      throw InternalError(std::string(who) + ": field '" + f.name + "' has " +
+                          std::to_string(f.values.size()) + " values for " + std::to_string(n) +
+                          " " + what);
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> cell_grid(const Points& V, const Index* ids, size_t cells,
+                                               int cell_type, int corners, const char* who,
+                                               const char* cell) {
+  const size_t n = cells * size_t(corners);
+  if (n > 0 && (*std::min_element(ids, ids + n) < 0 || *std::max_element(ids, ids + n) >= V.rows()))
+    throw InternalError(std::string(who) + ": a " + cell + " corner is not one of the " +
+                        std::to_string(V.rows()) + " points");
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(vtkIdType(V.rows()));
+  for (Eigen::Index p = 0; p < V.rows(); ++p) points->SetPoint(p, V(p, 0), V(p, 1), V(p, 2));
+  vtkNew<vtkIdTypeArray> connectivity;
+  connectivity->SetNumberOfValues(vtkIdType(n));
+  for (size_t i = 0; i < n; ++i) connectivity->SetValue(vtkIdType(i), vtkIdType(ids[i]));
+  return single_type_grid(points, connectivity, cell_type, corners);
 }
 
 vtkSmartPointer<vtkUnstructuredGrid> hexahedron_grid(vtkPoints* points,

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "core/types.hpp"
 #include "io/write_octree_vtu.hpp"
 
 namespace octometric::io::detail {
@@ -30,6 +31,19 @@ void add_cell_fields(vtkDataSetAttributes& cell_data, const std::vector<CellFiel
 vtkSmartPointer<vtkUnstructuredGrid> single_type_grid(vtkPoints* points,
                                                       vtkIdTypeArray* connectivity, int cell_type,
                                                       int corners);
+
+/// Throws InternalError "<who>: field '<name>' has <k> values for <n> <what>" unless every
+/// field holds n × components values.
+void check_field_sizes(const std::vector<CellField>& fields, size_t n, const char* who,
+                       const char* what);
+
+/// An unstructured grid over the points `V` of `cells` cells of one VTK type with
+/// `corners` points each, cell c's point ids at ids[corners · c, corners · (c + 1)) (the
+/// data of a row-major #cells × corners matrix), VTK order. Throws InternalError
+/// "<who>: a <cell> corner is not one of the <#V> points" for an id out of range.
+vtkSmartPointer<vtkUnstructuredGrid> cell_grid(const Points& V, const Index* ids, size_t cells,
+                                               int cell_type, int corners, const char* who,
+                                               const char* cell);
 
 /// An unstructured grid of hexahedra: `connectivity` holds 8 point ids per cell, VTK order.
 vtkSmartPointer<vtkUnstructuredGrid> hexahedron_grid(vtkPoints* points,

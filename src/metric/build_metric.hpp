@@ -1,5 +1,5 @@
 #pragma once
-// The metric stage (Tchon §4.2, Eqs. 3–4; DESIGN.md stages 5–7):
+// The metric stage (Tchon §4.2, Eqs. 3–4; doc/design.md §5–§7):
 //  1. boundary metrics: at each boundary leaf, the surface point closest to its centre
 //     gives n and the curvature tensor (interpolated from the triangle's corners), so
 //     M = R diag(h_τ⁻², h_κ1⁻², h_κ2⁻²) Rᵀ, R = (n t1 t2), h_τ = τ / c_τ, h_κ = θ / |κ|,

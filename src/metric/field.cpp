@@ -74,123 +74,181 @@ MetricField::MetricField(octree::Frame frame, octree::LinearOctree tree,
 MetricField::MetricField(MetricField&&) noexcept = default;
 MetricField::~MetricField() = default;
 
+namespace {
+
+// A leaf corner in index space.
+struct CornerKey {
+  std::uint32_t x, y, z;
+  auto operator<=>(const CornerKey&) const = default;
+};
+
+// Corner k of leaf o (bit 0 → +x, bit 1 → +y, bit 2 → +z).
+CornerKey corner_key(const octree::Octant& o, int k) {
+  const std::uint32_t l = o.length();
+  return CornerKey{o.x + ((k & 1) ? l : 0), o.y + ((k & 2) ? l : 0), o.z + ((k & 4) ? l : 0)};
+}
+
+// The distinct corners of all leaves, sorted: the corner table's rows.
+std::vector<CornerKey> sorted_corner_keys(const std::vector<octree::Octant>& leaves) {
+  std::vector<CornerKey> keys;
+  keys.reserve(8 * leaves.size());
+  for (const auto& o : leaves)
+    for (int k = 0; k < 8; ++k) keys.push_back(corner_key(o, k));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+// Per leaf, the ids of its 8 corners in `keys`.
+std::vector<std::array<Index, 8>> leaf_corner_ids(const std::vector<octree::Octant>& leaves,
+                                                  const std::vector<CornerKey>& keys) {
+  const std::ptrdiff_t n = std::ptrdiff_t(leaves.size());
+  std::vector<std::array<Index, 8>> ids(leaves.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    for (int k = 0; k < 8; ++k)
+      ids[size_t(i)][size_t(k)] =
+          Index(std::lower_bound(keys.begin(), keys.end(), corner_key(leaves[size_t(i)], k)) -
+                keys.begin());
+  return ids;
+}
+
+// The distinct leaves around a corner (those holding the 8 unit cells at it), ascending;
+// where the solid meets the outside, the solid's leaves alone: exterior leaves
+// (I / h_inf²) would coarsen the surface's sizes (only with provenance recorded).
+// Returns how many of `around` are set.
+int leaves_around_corner(const CornerKey& key, const octree::LinearOctree& tree,
+                         const octree::LeafLocator& locator,
+                         const std::vector<Provenance>& provenance, std::array<Index, 8>& around) {
+  int count = 0;
+  for (int d = 0; d < 8; ++d) {
+    const std::int64_t x = std::int64_t(key.x) - ((d & 1) ? 1 : 0);
+    const std::int64_t y = std::int64_t(key.y) - ((d & 2) ? 1 : 0);
+    const std::int64_t z = std::int64_t(key.z) - ((d & 4) ? 1 : 0);
+    if (x < 0 || y < 0 || z < 0 || x >= octree::kRootLength || y >= octree::kRootLength ||
+        z >= octree::kRootLength)
+      continue;
+    const Index leaf = locator.find(tree, std::uint32_t(x), std::uint32_t(y), std::uint32_t(z));
+    if (std::find(around.begin(), around.begin() + count, leaf) == around.begin() + count)
+      around[size_t(count++)] = leaf;
+  }
+  bool solid = false;
+  for (int a = 0; a < count; ++a)
+    solid = solid || provenance[size_t(around[size_t(a)])] != Provenance::exterior;
+  if (solid) {
+    int kept = 0;
+    for (int a = 0; a < count; ++a)
+      if (provenance[size_t(around[size_t(a)])] != Provenance::exterior)
+        around[size_t(kept++)] = around[size_t(a)];
+    count = kept;
+  }
+  for (int a = 1; a < count; ++a)  // ascending: a fixed order of the sum
+    for (int b = a; b > 0 && around[size_t(b - 1)] > around[size_t(b)]; --b)
+      std::swap(around[size_t(b - 1)], around[size_t(b)]);
+  return count;
+}
+
+// The leaf a corner hangs on: among the first `count` of `around`, the largest (then the
+// lowest id) that does not have `key` as one of its corners, or -1 for a regular corner.
+Index hanging_on_leaf(const CornerKey& key, const std::vector<octree::Octant>& leaves,
+                      const std::array<Index, 8>& around, int count) {
+  Index on = -1;
+  for (int a = 0; a < count; ++a) {
+    const auto& o = leaves[size_t(around[size_t(a)])];
+    const std::uint32_t l = o.length();
+    const bool is_corner = (key.x == o.x || key.x == o.x + l) &&
+                           (key.y == o.y || key.y == o.y + l) && (key.z == o.z || key.z == o.z + l);
+    if (!is_corner && (on < 0 || o.level < leaves[size_t(on)].level)) on = around[size_t(a)];
+  }
+  return on;
+}
+
+// Regular corners: the mean of log M over the leaves around them, into `log`. Returns,
+// per corner, the leaf it hangs on (-1 for a regular one, whose `log` is set).
+std::vector<Index> average_regular_corners(const std::vector<CornerKey>& keys,
+                                           const octree::LinearOctree& tree,
+                                           const octree::LeafLocator& locator,
+                                           const std::vector<Provenance>& provenance,
+                                           const std::vector<Packed>& leaf_log,
+                                           std::vector<Packed>& log) {
+  const auto& leaves = tree.leaves();
+  const std::ptrdiff_t m = std::ptrdiff_t(keys.size());
+  std::vector<Index> hanging_on(size_t(m), -1);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < m; ++k) {
+    const CornerKey& key = keys[size_t(k)];
+    std::array<Index, 8> around;
+    const int count = leaves_around_corner(key, tree, locator, provenance, around);
+    const Index on = hanging_on_leaf(key, leaves, around, count);
+    hanging_on[size_t(k)] = on;
+    if (on >= 0) continue;
+    Packed mean{};
+    for (int a = 0; a < count; ++a)
+      for (int q = 0; q < 6; ++q) mean[size_t(q)] += leaf_log[size_t(around[size_t(a)])][size_t(q)];
+    for (auto& v : mean) v /= double(count);
+    log[size_t(k)] = mean;
+  }
+  return hanging_on;
+}
+
+// Hanging corners: the trilinear interpolation of log M over the corners of the leaf
+// they hang on, coarsest constraining leaf first: that leaf's own corners are regular or
+// hang on a still larger leaf, done in an earlier batch.
+void interpolate_hanging_corners(const std::vector<CornerKey>& keys,
+                                 const std::vector<octree::Octant>& leaves,
+                                 const std::vector<Index>& hanging_on,
+                                 const std::vector<std::array<Index, 8>>& ids,
+                                 std::vector<Packed>& log) {
+  std::vector<std::pair<int, Index>> hanging;  // (level of the leaf it hangs on, corner)
+  for (Index k = 0; k < Index(keys.size()); ++k)
+    if (hanging_on[size_t(k)] >= 0)
+      hanging.emplace_back(leaves[size_t(hanging_on[size_t(k)])].level, k);
+  std::sort(hanging.begin(), hanging.end());
+  for (size_t first = 0; first < hanging.size();) {
+    size_t last = first;
+    while (last < hanging.size() && hanging[last].first == hanging[first].first) ++last;
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t h = std::ptrdiff_t(first); h < std::ptrdiff_t(last); ++h) {
+      const Index k = hanging[size_t(h)].second;
+      const Index on = hanging_on[size_t(k)];
+      const auto& o = leaves[size_t(on)];
+      const CornerKey& key = keys[size_t(k)];
+      const double l = double(o.length());
+      const double t[3] = {(double(key.x) - double(o.x)) / l, (double(key.y) - double(o.y)) / l,
+                           (double(key.z) - double(o.z)) / l};
+      Packed v{};
+      for (int q = 0; q < 8; ++q) {
+        const double w =
+            ((q & 1) ? t[0] : 1 - t[0]) * ((q & 2) ? t[1] : 1 - t[1]) * ((q & 4) ? t[2] : 1 - t[2]);
+        if (w == 0) continue;
+        const Packed& corner_log = log[size_t(ids[size_t(on)][size_t(q)])];
+        for (int r = 0; r < 6; ++r) v[size_t(r)] += w * corner_log[size_t(r)];
+      }
+      log[size_t(k)] = v;
+    }
+    first = last;
+  }
+}
+
+}  // namespace
+
+// A corner inside a face or an edge of a larger leaf (a hanging corner) takes that
+// leaf's interpolation there, so the two sides of a 2:1 face agree; the others take the
+// mean of log M over the leaves touching them.
 const MetricField::Corners& MetricField::corners() const {
   std::call_once(*corners_once_, [this] {
     auto c = std::make_unique<Corners>();
     const auto& leaves = tree_.leaves();
     const std::ptrdiff_t n = std::ptrdiff_t(leaves.size());
-    struct Key {
-      std::uint32_t x, y, z;
-      auto operator<=>(const Key&) const = default;
-    };
-    auto corner = [&](const octree::Octant& o, int k) {
-      const std::uint32_t l = o.length();
-      return Key{o.x + ((k & 1) ? l : 0), o.y + ((k & 2) ? l : 0), o.z + ((k & 4) ? l : 0)};
-    };
-    std::vector<Key> keys;
-    keys.reserve(size_t(8 * n));
-    for (const auto& o : leaves)
-      for (int k = 0; k < 8; ++k) keys.push_back(corner(o, k));
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    const std::vector<CornerKey> keys = sorted_corner_keys(leaves);
     std::vector<Packed> leaf_log(leaves.size());
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) leaf_log[size_t(i)] = metrics_[size_t(i)].log_packed();
-    c->ids.resize(leaves.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i)
-      for (int k = 0; k < 8; ++k)
-        c->ids[size_t(i)][size_t(k)] =
-            Index(std::lower_bound(keys.begin(), keys.end(), corner(leaves[size_t(i)], k)) -
-                  keys.begin());
+    c->ids = leaf_corner_ids(leaves, keys);
     c->log.resize(keys.size());
-    const std::ptrdiff_t m = std::ptrdiff_t(keys.size());
-    // A corner inside a face or an edge of a larger leaf (a hanging corner) takes that
-    // leaf's interpolation there, so the two sides of a 2:1 face agree; the others take
-    // the mean of log M over the leaves touching them.
-    std::vector<Index> hanging_on(size_t(m), -1);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t k = 0; k < m; ++k) {
-      // The distinct leaves around the corner: those holding the 8 unit cells at it.
-      const Key& key = keys[size_t(k)];
-      std::array<Index, 8> around;
-      int count = 0;
-      for (int d = 0; d < 8; ++d) {
-        const std::int64_t x = std::int64_t(key.x) - ((d & 1) ? 1 : 0);
-        const std::int64_t y = std::int64_t(key.y) - ((d & 2) ? 1 : 0);
-        const std::int64_t z = std::int64_t(key.z) - ((d & 4) ? 1 : 0);
-        if (x < 0 || y < 0 || z < 0 || x >= octree::kRootLength || y >= octree::kRootLength ||
-            z >= octree::kRootLength)
-          continue;
-        const Index leaf =
-            locator_.find(tree_, std::uint32_t(x), std::uint32_t(y), std::uint32_t(z));
-        if (std::find(around.begin(), around.begin() + count, leaf) == around.begin() + count)
-          around[size_t(count++)] = leaf;
-      }
-      // Where the solid meets the outside, the solid's leaves alone: exterior leaves
-      // (I / h_inf²) would coarsen the surface's sizes (only with provenance recorded).
-      bool solid = false;
-      for (int a = 0; a < count; ++a)
-        solid = solid || provenance_[size_t(around[size_t(a)])] != Provenance::exterior;
-      if (solid) {
-        int kept = 0;
-        for (int a = 0; a < count; ++a)
-          if (provenance_[size_t(around[size_t(a)])] != Provenance::exterior)
-            around[size_t(kept++)] = around[size_t(a)];
-        count = kept;
-      }
-      for (int a = 1; a < count; ++a)  // ascending: a fixed order of the sum
-        for (int b = a; b > 0 && around[size_t(b - 1)] > around[size_t(b)]; --b)
-          std::swap(around[size_t(b - 1)], around[size_t(b)]);
-      Index on = -1;  // the largest leaf (then the lowest id) not having it as a corner
-      for (int a = 0; a < count; ++a) {
-        const auto& o = leaves[size_t(around[size_t(a)])];
-        const std::uint32_t l = o.length();
-        const bool is_corner = (key.x == o.x || key.x == o.x + l) &&
-                               (key.y == o.y || key.y == o.y + l) &&
-                               (key.z == o.z || key.z == o.z + l);
-        if (!is_corner && (on < 0 || o.level < leaves[size_t(on)].level)) on = around[size_t(a)];
-      }
-      hanging_on[size_t(k)] = on;
-      if (on >= 0) continue;
-      Packed mean{};
-      for (int a = 0; a < count; ++a)
-        for (int q = 0; q < 6; ++q)
-          mean[size_t(q)] += leaf_log[size_t(around[size_t(a)])][size_t(q)];
-      for (auto& v : mean) v /= double(count);
-      c->log[size_t(k)] = mean;
-    }
-    // Hanging corners, coarsest constraining leaf first: that leaf's own corners are
-    // regular or hang on a still larger leaf, done in an earlier batch.
-    std::vector<std::pair<int, Index>> hanging;  // (level of the leaf it hangs on, corner)
-    for (Index k = 0; k < Index(m); ++k)
-      if (hanging_on[size_t(k)] >= 0)
-        hanging.emplace_back(leaves[size_t(hanging_on[size_t(k)])].level, k);
-    std::sort(hanging.begin(), hanging.end());
-    for (size_t first = 0; first < hanging.size();) {
-      size_t last = first;
-      while (last < hanging.size() && hanging[last].first == hanging[first].first) ++last;
-#pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t h = std::ptrdiff_t(first); h < std::ptrdiff_t(last); ++h) {
-        const Index k = hanging[size_t(h)].second;
-        const Index on = hanging_on[size_t(k)];
-        const auto& o = leaves[size_t(on)];
-        const Key& key = keys[size_t(k)];
-        const double l = double(o.length());
-        const double t[3] = {(double(key.x) - double(o.x)) / l, (double(key.y) - double(o.y)) / l,
-                             (double(key.z) - double(o.z)) / l};
-        Packed v{};
-        for (int q = 0; q < 8; ++q) {
-          const double w = ((q & 1) ? t[0] : 1 - t[0]) * ((q & 2) ? t[1] : 1 - t[1]) *
-                           ((q & 4) ? t[2] : 1 - t[2]);
-          if (w == 0) continue;
-          const Packed& corner_log = c->log[size_t(c->ids[size_t(on)][size_t(q)])];
-          for (int r = 0; r < 6; ++r) v[size_t(r)] += w * corner_log[size_t(r)];
-        }
-        c->log[size_t(k)] = v;
-      }
-      first = last;
-    }
+    const std::vector<Index> hanging_on =
+        average_regular_corners(keys, tree_, locator_, provenance_, leaf_log, c->log);
+    interpolate_hanging_corners(keys, leaves, hanging_on, c->ids, c->log);
     corners_ = std::move(c);
   });
   return *corners_;

@@ -1,7 +1,8 @@
 #pragma once
 // Options of the metric stage; keys `metric.<name>` (dashes for underscores).
-#include <numbers>
 #include <string>
+
+#include "core/angles.hpp"
 
 namespace octometric::metric {
 
@@ -17,8 +18,8 @@ Diffusion parse_diffusion(const std::string& text);
 struct Options {
   /// c_τ of h_τ = τ / c_τ: cells across the thickness.
   double cells_across = 3;
-  /// θ of h_κ = θ / |κ| (radians; π/8).
-  double curvature_angle = std::numbers::pi / 8;
+  /// θ of h_κ = θ / |κ| (radians; 22.5°).
+  double curvature_angle = to_radians(22.5);
   Diffusion diffusion = Diffusion::log_euclidean;
   /// Largest growth of sizes per unit of length between neighbouring cells (0: off).
   double gradation = 0;

@@ -80,32 +80,17 @@ void grow_marks(const LinearOctree& tree, const std::vector<char>& boundary,
         mark[size_t(j)] = 1;
 }
 
-}  // namespace
+// One refinement pass and what follows it: the budget check, the refinement of the
+// marked leaves, optionally the 2:1 face balance, then the boundary flags carried over.
+// Holds the state the passes share; times the balance and the classification.
+struct Refiner {
+  LinearOctree& tree;
+  const Frame& frame;
+  const spatial::TriangleBVH& bvh;
+  OctreeReport& report;
+  std::vector<char> boundary = std::vector<char>(1, 1);  // the root meets the surface (step 1)
 
-Octree build_octree(const spatial::TriangleBVH& bvh, const std::vector<double>& target_size,
-                    const Options& options, OctreeReport& report) {
-  options.validate();
-  OM_ASSERT(Index(target_size.size()) == bvh.mesh().num_triangles(),
-            "build_octree: one target size per triangle expected");
-  report = OctreeReport{};
-  report.max_leaves = leaf_budget(options);
-  Octree out = resolve(bvh.bounds(), options);
-  const Frame& frame = out.frame;
-  const int finest = out.finest_level;
-  LinearOctree& tree = out.tree;
-
-  // The caller's targets are clamped to the resolved sizes (NaN asks for nothing).
-  std::vector<double> target(target_size.size());
-  for (size_t f = 0; f < target.size(); ++f)
-    target[f] =
-        std::isnan(target_size[f]) ? out.h_max : std::clamp(target_size[f], out.h_min, out.h_max);
-  const detail::TargetSizeQuery query(bvh, target);
-
-  const surface::TopologyReport topology = surface::analyze_topology(bvh.mesh());
-  const bool watertight = topology.open_edges == 0 && topology.nonmanifold_edges == 0;
-  std::vector<char> boundary(1, 1);  // the root is flagged as meeting the surface (step 1)
-  Stopwatch watch;
-  auto refine = [&](const std::vector<char>& mark, const char* pass, bool balance) {
+  LeafRemap refine(const std::vector<char>& mark, const char* pass, bool balance) {
     check_budget(tree.size(), count_marked(mark), report.max_leaves, pass);
     LeafRemap remap = tree.refine(mark);
     if (balance) {
@@ -117,14 +102,15 @@ Octree build_octree(const spatial::TriangleBVH& bvh, const std::vector<double>& 
     boundary = detail::follow_boundary(tree, frame, bvh, remap, boundary);
     report.classify_s += c.seconds();
     return remap;
-  };
+  }
+};
 
-  // Uniform grid of h_max cells.
-  while (tree.leaf(0).level < out.coarsest_level)
-    refine(std::vector<char>(size_t(tree.size()), 1), "uniform", false);
-
-  // Curvature (step 2). Only leaves created by the last pass can newly ask for
-  // refinement: the test depends on the leaf's box alone.
+// Curvature refinement (Tchon §3.2 step 2): leaves larger than the target size of a
+// triangle they interfere with, grown by their boundary vertex-neighbours not finer than
+// them, refined and balanced until nothing is marked. Only leaves created by the last
+// pass can newly ask for refinement: the test depends on the leaf's box alone.
+void refine_for_curvature(const detail::TargetSizeQuery& query, int finest, Refiner& r) {
+  LinearOctree& tree = r.tree;
   std::vector<char> candidate(size_t(tree.size()), 1);
   for (;;) {
     const Index n = tree.size();
@@ -133,7 +119,7 @@ Octree build_octree(const spatial::TriangleBVH& bvh, const std::vector<double>& 
     for (Index i = 0; i < n; ++i) {
       const Octant& o = tree.leaf(i);
       if (candidate[size_t(i)] && o.level < finest &&
-          query.any_target_below(frame.cell_box(o), frame.cell_size(o.level)))
+          query.any_target_below(r.frame.cell_box(o), r.frame.cell_size(o.level)))
         mark[size_t(i)] = 1;
     }
     // Grown by boundary vertex-neighbours that are not finer than the marked leaf:
@@ -141,73 +127,123 @@ Octree build_octree(const spatial::TriangleBVH& bvh, const std::vector<double>& 
     // the growth) but push a ring of cells one level below what curvature asks for.
     std::vector<char> grown = mark;
     grow_marks(
-        tree, boundary, marked_leaves(mark), finest,
+        tree, r.boundary, marked_leaves(mark), finest,
         [&](Index from, Index j) { return tree.leaf(j).level <= tree.leaf(from).level; }, grown);
     if (count_marked(grown) == 0) break;
-    ++report.curvature_passes;
-    const LeafRemap remap = refine(grown, "curvature", true);
+    ++r.report.curvature_passes;
+    const LeafRemap remap = r.refine(grown, "curvature", true);
     candidate.assign(size_t(tree.size()), 0);
     for (Index i = 0; i < tree.size(); ++i)
       candidate[size_t(i)] = char(was_refined(remap, remap.new2old[size_t(i)]));
   }
+}
+
+// Boundary leaves below the finest level that fail the separation test (Tchon §3.2
+// step 4) are marked in `mark` and listed in `failing`; returns how many failing ones
+// are at the finest level already.
+Index mark_failing(const LinearOctree& tree, const std::vector<char>& boundary,
+                   const std::vector<char>& passed, int finest, std::vector<char>& mark,
+                   std::vector<Index>& failing) {
+  Index unresolved = 0;
+  for (Index i = 0; i < tree.size(); ++i) {
+    if (!boundary[size_t(i)] || passed[size_t(i)]) continue;
+    if (tree.leaf(i).level < finest) {
+      mark[size_t(i)] = 1;
+      failing.push_back(i);
+    } else {
+      ++unresolved;
+    }
+  }
+  return unresolved;
+}
+
+// Separation refinement (Tchon §3.2 step 4): failing boundary leaves and all their
+// boundary vertex-neighbours refined, the tree rebalanced and reclassified, until every
+// boundary leaf passes or is at the finest level. Results are carried across
+// iterations: only leaves near a change are tested again.
+void refine_for_separation(bool watertight, Octree& out, Refiner& r) {
+  LinearOctree& tree = r.tree;
+  OctreeReport& report = r.report;
+  const int finest = out.finest_level;
+  std::vector<char> passed(size_t(tree.size()), 0), stale(size_t(tree.size()), 1);
+  for (;;) {
+    std::vector<Index> tested;
+    for (Index i = 0; i < tree.size(); ++i)
+      if (r.boundary[size_t(i)] && stale[size_t(i)]) tested.push_back(i);
+    const std::vector<char> pass = detail::separation_flags(tree, out.cell_class, tested);
+    for (size_t k = 0; k < tested.size(); ++k) passed[size_t(tested[k])] = pass[k];
+    std::vector<char> mark(size_t(tree.size()), 0);
+    std::vector<Index> failing;
+    const Index unresolved = mark_failing(tree, r.boundary, passed, finest, mark, failing);
+    if (failing.empty()) {
+      report.separation_unresolved = unresolved;
+      break;
+    }
+    grow_marks(
+        tree, r.boundary, failing, finest, [](Index, Index) { return true; }, mark);
+    ++report.separation_iterations;
+    report.separation_refined_per_iteration.push_back(count_marked(mark));
+    const LeafRemap remap = r.refine(mark, "separation", true);
+    std::vector<std::uint8_t> flag = follow(remap, out.separation_refined);
+    for (size_t i = 0; i < flag.size(); ++i)
+      if (mark[size_t(remap.new2old[i])]) flag[i] = 1;
+    out.separation_refined = std::move(flag);
+    // Leaves that were not boundary keep their class; new non-boundary leaves whose
+    // component holds none of those get a winding-number vote.
+    Stopwatch c;
+    const std::vector<CellClass> prior = follow(remap, out.cell_class);
+    out.cell_class = detail::classify_leaves(tree, r.frame, r.bvh, r.boundary, prior, watertight);
+    report.classify_s += c.seconds();
+    std::vector<char> changed(size_t(tree.size()));
+    for (Index i = 0; i < tree.size(); ++i)
+      changed[size_t(i)] = char(was_refined(remap, remap.new2old[size_t(i)]) ||
+                                out.cell_class[size_t(i)] != prior[size_t(i)]);
+    passed = follow(remap, passed);
+    stale = detail::separation_stale(tree, out.cell_class, changed);
+  }
+}
+
+}  // namespace
+
+Octree build_octree(const spatial::TriangleBVH& bvh, const std::vector<double>& target_size,
+                    const Options& options, OctreeReport& report) {
+  options.validate();
+  OM_ASSERT(Index(target_size.size()) == bvh.mesh().num_triangles(),
+            "build_octree: one target size per triangle expected");
+  report = OctreeReport{};
+  report.max_leaves = leaf_budget(options);
+  Octree out = resolve(bvh.bounds(), options);
+  LinearOctree& tree = out.tree;
+
+  // The caller's targets are clamped to the resolved sizes (NaN asks for nothing).
+  std::vector<double> target(target_size.size());
+  for (size_t f = 0; f < target.size(); ++f)
+    target[f] =
+        std::isnan(target_size[f]) ? out.h_max : std::clamp(target_size[f], out.h_min, out.h_max);
+  const detail::TargetSizeQuery query(bvh, target);
+
+  const surface::TopologyReport topology = surface::analyze_topology(bvh.mesh());
+  const bool watertight = topology.open_edges == 0 && topology.nonmanifold_edges == 0;
+  Refiner refiner{tree, out.frame, bvh, report};
+  Stopwatch watch;
+
+  // Uniform grid of h_max cells.
+  while (tree.leaf(0).level < out.coarsest_level)
+    refiner.refine(std::vector<char>(size_t(tree.size()), 1), "uniform", false);
+
+  refine_for_curvature(query, out.finest_level, refiner);
   report.curvature_s = watch.seconds() - report.balance_s - report.classify_s;
 
   // Classification (step 3).
   Stopwatch c;
-  out.cell_class = detail::classify_leaves(tree, frame, bvh, boundary, {}, watertight);
+  out.cell_class = detail::classify_leaves(tree, out.frame, bvh, refiner.boundary, {}, watertight);
   report.classify_s += c.seconds();
   out.separation_refined.assign(size_t(tree.size()), 0);
 
-  // Separation (step 4).
   if (options.separation) {
     watch.restart();
     const double balance0 = report.balance_s, classify0 = report.classify_s;
-    // Results carried across iterations: only leaves near a change are tested again.
-    std::vector<char> passed(size_t(tree.size()), 0), stale(size_t(tree.size()), 1);
-    for (;;) {
-      std::vector<Index> tested;
-      for (Index i = 0; i < tree.size(); ++i)
-        if (boundary[size_t(i)] && stale[size_t(i)]) tested.push_back(i);
-      const std::vector<char> pass = detail::separation_passes(tree, out.cell_class, tested);
-      for (size_t k = 0; k < tested.size(); ++k) passed[size_t(tested[k])] = pass[k];
-      std::vector<char> mark(size_t(tree.size()), 0);
-      std::vector<Index> failing;
-      Index unresolved = 0;
-      for (Index i = 0; i < tree.size(); ++i) {
-        if (!boundary[size_t(i)] || passed[size_t(i)]) continue;
-        if (tree.leaf(i).level < finest) {
-          mark[size_t(i)] = 1;
-          failing.push_back(i);
-        } else {
-          ++unresolved;
-        }
-      }
-      if (failing.empty()) {
-        report.separation_unresolved = unresolved;
-        break;
-      }
-      grow_marks(
-          tree, boundary, failing, finest, [](Index, Index) { return true; }, mark);
-      ++report.separation_iterations;
-      report.separation_refined_per_iteration.push_back(count_marked(mark));
-      const LeafRemap remap = refine(mark, "separation", true);
-      std::vector<std::uint8_t> flag = follow(remap, out.separation_refined);
-      for (size_t i = 0; i < flag.size(); ++i)
-        if (mark[size_t(remap.new2old[i])]) flag[i] = 1;
-      out.separation_refined = std::move(flag);
-      // Leaves that were not boundary keep their class; new non-boundary leaves whose
-      // component holds none of those get a winding-number vote.
-      Stopwatch r;
-      const std::vector<CellClass> prior = follow(remap, out.cell_class);
-      out.cell_class = detail::classify_leaves(tree, frame, bvh, boundary, prior, watertight);
-      report.classify_s += r.seconds();
-      std::vector<char> changed(size_t(tree.size()));
-      for (Index i = 0; i < tree.size(); ++i)
-        changed[size_t(i)] = char(was_refined(remap, remap.new2old[size_t(i)]) ||
-                                  out.cell_class[size_t(i)] != prior[size_t(i)]);
-      passed = follow(remap, passed);
-      stale = detail::separation_stale(tree, out.cell_class, changed);
-    }
+    refine_for_separation(watertight, out, refiner);
     report.separation_s =
         watch.seconds() - (report.balance_s - balance0) - (report.classify_s - classify0);
   }

@@ -61,9 +61,9 @@ struct OctreeReport {
 
 /// Bytes per leaf assumed by the default leaf budget: the whole pipeline's per-leaf
 /// storage (octant 16 B, classes and flags, δ, τ, the 6-component metric, the cell graph
-/// and the diffusion systems with their incomplete Cholesky factors). Measured: the
-/// skeleton stage alone peaks at 353 B per leaf on the 7.9M-leaf benchmark torus
-/// (doc/benchmarks.md), hence 512 with headroom for the metric stage.
+/// and the diffusion systems with their incomplete Cholesky factors), with headroom for
+/// the metric stage over the skeleton stage's measured peak (doc/benchmarks.md, "Figures
+/// moved from headers").
 constexpr double kBytesPerLeaf = 512;
 
 /// The leaf budget in force: options.max_leaves, or, when 0, half the physical memory
@@ -81,9 +81,12 @@ std::vector<double> triangle_target_sizes(const surface::TriangleMesh& mesh,
 Octree build_octree(const spatial::TriangleBVH& bvh, const std::vector<double>& target_size,
                     const Options& options, OctreeReport& report);
 
-/// Face-connected components of non-boundary leaves, and whether each separation test
-/// passes — exposed for tests and for the skeleton stage.
-bool passes_separation(const LinearOctree& tree, const std::vector<CellClass>& cell_class,
-                       Index boundary_leaf, std::vector<Index>& scratch);
+/// Whether one boundary leaf passes the separation criterion (step 3 above): its E(i),
+/// gathered here by the leaf's own neighbour searches (left in `scratch`, sorted and
+/// unique), splits into exactly two vertex-connected components, one interior and one
+/// exterior. For tests; build_octree tests many leaves at once, sharing the neighbour
+/// lists (detail::separation_flags), with the same results.
+bool leaf_passes_separation(const LinearOctree& tree, const std::vector<CellClass>& cell_class,
+                            Index boundary_leaf, std::vector<Index>& scratch);
 
 }  // namespace octometric::octree

@@ -73,10 +73,11 @@ std::vector<CellClass> classify_leaves(const LinearOctree& tree, const Frame& fr
                                        const std::vector<CellClass>& prior, bool watertight);
 
 /// The separation test of every leaf in `boundary_leaves` (ascending boundary leaf ids,
-/// any subset of them): pass[k] = 1 if boundary_leaves[k] passes (passes_separation).
-std::vector<char> separation_passes(const LinearOctree& tree,
-                                    const std::vector<CellClass>& cell_class,
-                                    std::span<const Index> boundary_leaves);
+/// any subset of them), in parallel blocks of leaves that share their neighbour lists:
+/// flag[k] = 1 if boundary_leaves[k] passes (the same answer as leaf_passes_separation).
+std::vector<char> separation_flags(const LinearOctree& tree,
+                                   const std::vector<CellClass>& cell_class,
+                                   std::span<const Index> boundary_leaves);
 
 /// Leaves whose separation result may have changed, given the leaves that changed
 /// (new, or of another class). The test of i reads the leaves and classes of
@@ -86,10 +87,11 @@ std::vector<char> separation_stale(const LinearOctree& tree,
                                    const std::vector<CellClass>& cell_class,
                                    const std::vector<char>& changed);
 
-/// Whether the cells of E(i) (leaf ids, in any order, duplicates allowed; sorted and
+/// Whether given cells E(i) (leaf ids, in any order, duplicates allowed; sorted and
 /// made unique in place) split into exactly two vertex-connected components, one all
-/// interior and one all exterior. `parent` is scratch.
-bool separates(const LinearOctree& tree, const std::vector<CellClass>& cell_class,
-               std::vector<Index>& e, std::vector<Index>& parent);
+/// interior and one all exterior: the test of one E(i) gathered by the caller. `parent`
+/// is scratch.
+bool cells_split_in_two(const LinearOctree& tree, const std::vector<CellClass>& cell_class,
+                        std::vector<Index>& e, std::vector<Index>& parent);
 
 }  // namespace octometric::octree::detail

@@ -1,5 +1,5 @@
 #pragma once
-// Point location in a linear octree through a coarse uniform index (DESIGN.md stage 7):
+// Point location in a linear octree through a coarse uniform index (doc/design.md §7):
 // the root is cut into 2^L cells per axis and each cell keeps the range of leaves that
 // overlap it, so find() reads one range and halves inside it — a few steps within a few
 // cache lines instead of log2(#leaves) steps over the whole leaf array. L is chosen so

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/error.hpp"
+#include "core/option_error.hpp"
 #include "octree/octant.hpp"
 
 namespace octometric::octree {
@@ -17,14 +17,10 @@ std::string text(T v) {
   return s.str();
 }
 
-template <typename T>
-[[noreturn]] void bad(const std::string& key, T value, const std::string& range) {
-  throw BadOption("--octree." + key + " = " + text(value) + ": must be " + range);
-}
-
 }  // namespace
 
 void Options::validate() const {
+  const OptionError bad{"octree"};
   if (!(std::isfinite(h_min) && h_min >= 0))
     bad("h-min", h_min, ">= 0 (0: the bounding-box diagonal / 512)");
   if (!(std::isfinite(h_max) && h_max >= 0))
@@ -33,7 +29,7 @@ void Options::validate() const {
     throw BadOption("--octree.h-min = " + text(h_min) + " exceeds --octree.h-max = " + text(h_max) +
                     ": h-min must be <= h-max");
   if (!(curvature_angle > 0 && curvature_angle <= std::numbers::pi))
-    bad("curvature-angle", curvature_angle, "in (0, pi] radians");
+    bad("curvature-angle", to_degrees(curvature_angle), "in (0, 180] degrees");
   if (max_level < 0 || max_level > kMaxLevel)
     bad("max-level", max_level, "in [0, " + std::to_string(kMaxLevel) + "] (0: no cap)");
   if (max_leaves < 0) bad("max-leaves", max_leaves, ">= 0 (0: derived from physical memory)");

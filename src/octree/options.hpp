@@ -1,7 +1,8 @@
 #pragma once
 // Options of the octree stage; keys `octree.<name>` (dashes for underscores).
 #include <cstdint>
-#include <numbers>
+
+#include "core/angles.hpp"
 
 namespace octometric::octree {
 
@@ -11,8 +12,8 @@ struct Options {
   double h_min = 0;
   /// Largest cell size (world units); 0: the diagonal / 8. Every cell is refined to it.
   double h_max = 0;
-  /// θ of the curvature target h_κ = θ / max|κ| (radians).
-  double curvature_angle = std::numbers::pi / 8;
+  /// θ of the curvature target h_κ = θ / max|κ| (radians; 22.5°).
+  double curvature_angle = to_radians(22.5);
   /// Cap on the level (0: none beyond h_min and kMaxLevel).
   int max_level = 0;
   /// Refine by the separation criterion of Tchon §3.2 (false: curvature only).

@@ -42,10 +42,12 @@ Index find(std::vector<Index>& parent, Index a) {
   return a;
 }
 
-// Components of E (no duplicates) under vertex adjacency, by a sweep along x over the
-// closed integer boxes: disjoint leaves share a vertex iff their closed boxes intersect.
-bool separates_unique(const LinearOctree& tree, const std::vector<CellClass>& cls,
-                      const std::vector<Index>& e, Scratch& s) {
+// The test of cells_split_in_two for an E without duplicates (the precondition the
+// callers establish, by sorting or by stamps): components of E under vertex adjacency,
+// by a sweep along x over the closed integer boxes (disjoint leaves share a vertex iff
+// their closed boxes intersect).
+bool distinct_cells_split_in_two(const LinearOctree& tree, const std::vector<CellClass>& cls,
+                                 const std::vector<Index>& e, Scratch& s) {
   const Index k = Index(e.size());
   bool any_in = false, any_out = false;
   for (const Index c : e) {
@@ -101,11 +103,11 @@ void sort_unique(std::vector<Index>& v) {
 
 }  // namespace
 
-bool passes_separation(const LinearOctree& tree, const std::vector<CellClass>& cell_class,
-                       Index boundary_leaf, std::vector<Index>& scratch) {
-  OM_ASSERT(cell_class.size() == size_t(tree.size()), "passes_separation: classes mismatch");
+bool leaf_passes_separation(const LinearOctree& tree, const std::vector<CellClass>& cell_class,
+                            Index boundary_leaf, std::vector<Index>& scratch) {
+  OM_ASSERT(cell_class.size() == size_t(tree.size()), "leaf_passes_separation: classes mismatch");
   OM_ASSERT(cell_class[size_t(boundary_leaf)] == CellClass::boundary,
-            "passes_separation: not a boundary leaf");
+            "leaf_passes_separation: not a boundary leaf");
   Scratch s;
   std::vector<Index>& e = scratch;
   e.clear();
@@ -117,25 +119,25 @@ bool passes_separation(const LinearOctree& tree, const std::vector<CellClass>& c
     add_open(cell_class, s.around_j, e);
   }
   sort_unique(e);
-  return separates_unique(tree, cell_class, e, s);
+  return distinct_cells_split_in_two(tree, cell_class, e, s);
 }
 
 namespace detail {
 
-bool separates(const LinearOctree& tree, const std::vector<CellClass>& cell_class,
-               std::vector<Index>& e, std::vector<Index>& parent) {
+bool cells_split_in_two(const LinearOctree& tree, const std::vector<CellClass>& cell_class,
+                        std::vector<Index>& e, std::vector<Index>& parent) {
   Scratch s;
   s.parent.swap(parent);
   sort_unique(e);
-  const bool ok = separates_unique(tree, cell_class, e, s);
+  const bool ok = distinct_cells_split_in_two(tree, cell_class, e, s);
   s.parent.swap(parent);
   return ok;
 }
 
-std::vector<char> separation_passes(const LinearOctree& tree,
-                                    const std::vector<CellClass>& cell_class,
-                                    std::span<const Index> boundary_leaves) {
-  OM_ASSERT(cell_class.size() == size_t(tree.size()), "separation_passes: classes mismatch");
+std::vector<char> separation_flags(const LinearOctree& tree,
+                                   const std::vector<CellClass>& cell_class,
+                                   std::span<const Index> boundary_leaves) {
+  OM_ASSERT(cell_class.size() == size_t(tree.size()), "separation_flags: classes mismatch");
   // Blocks of consecutive boundary leaves (Morton order: close in space), each with the
   // neighbour lists of its leaves and of their boundary neighbours outside the block,
   // so a list is computed about once instead of once per boundary leaf that reads it.
@@ -191,7 +193,7 @@ std::vector<char> separation_passes(const LinearOctree& tree,
         add(own.of(k), i);
         for (const Index j : own.of(k))
           if (cell_class[size_t(j)] == CellClass::boundary) add(neighbours_of(j), i);
-        pass[size_t(first) + k] = char(separates_unique(tree, cell_class, e, s));
+        pass[size_t(first) + k] = char(distinct_cells_split_in_two(tree, cell_class, e, s));
       }
     }
   }

@@ -143,24 +143,26 @@ std::array<Index, 4> oriented(std::array<Index, 4> t, const std::vector<Vec3>& n
   return t;
 }
 
-}  // namespace
-
-TetMesh tetrahedralise(const LinearOctree& tree, const Frame& frame,
-                       const std::vector<char>& keep) {
-  check_keep(tree, keep);
-  const Index n = tree.size();
+// The octree corners of all leaves, in doubled index coordinates.
+SortedKeys all_leaf_corners(const LinearOctree& tree) {
   std::vector<Key> keys;
-  keys.reserve(size_t(n) * 8);
+  keys.reserve(size_t(tree.size()) * 8);
   for (const auto& o : tree.leaves()) {
     const Key a = anchor(o);
     const std::uint32_t s = 2 * o.length();
     for (int c = 0; c < 8; ++c)
       keys.push_back(make_key(a.x + (c & 1 ? s : 0), a.y + (c & 2 ? s : 0), a.z + (c & 4 ? s : 0)));
   }
-  const SortedKeys corners(std::move(keys));
+  return SortedKeys(std::move(keys));
+}
 
-  // Pass 1: the centres of the fanned units and the tet count per leaf.
-  std::vector<std::int64_t> offset(size_t(n) + 1, 0);
+// Pass 1: the tet count per kept leaf, as offsets (#leaves + 1: leaf i's tets are
+// [offset[i], offset[i + 1])), and the centres of the fanned units (a unit with hanging
+// nodes: one tet per boundary edge; otherwise 2).
+SortedKeys count_tets(const LinearOctree& tree, const std::vector<char>& keep,
+                      const SortedKeys& corners, std::vector<std::int64_t>& offset) {
+  const Index n = tree.size();
+  offset.assign(size_t(n) + 1, 0);
   std::vector<std::vector<Key>> centres_per_thread;
 #pragma omp parallel
   {
@@ -186,10 +188,16 @@ TetMesh tetrahedralise(const LinearOctree& tree, const Frame& frame,
   }
   std::vector<Key> all_centres;
   for (auto& c : centres_per_thread) all_centres.insert(all_centres.end(), c.begin(), c.end());
-  const SortedKeys unit_centres(std::move(all_centres));
   for (Index i = 0; i < n; ++i) offset[size_t(i) + 1] += offset[size_t(i)];
+  return SortedKeys(std::move(all_centres));
+}
 
-  TetMesh mesh;
+// The nodes: the octree corners, the unit centres, then the kept leaves' centres;
+// returns each leaf's centre node (-1 for a leaf not kept).
+std::vector<Index> place_nodes(const LinearOctree& tree, const Frame& frame,
+                               const std::vector<char>& keep, const SortedKeys& corners,
+                               const SortedKeys& unit_centres, TetMesh& mesh) {
+  const Index n = tree.size();
   const Index nc = Index(corners.keys().size()), nu = Index(unit_centres.keys().size());
   std::vector<Index> leaf_node(size_t(n), -1);
   Index nl = 0;
@@ -203,8 +211,16 @@ TetMesh tetrahedralise(const LinearOctree& tree, const Frame& frame,
   for (Index i = 0; i < n; ++i)
     if (leaf_node[size_t(i)] >= 0)
       mesh.nodes[size_t(leaf_node[size_t(i)])] = frame.cell_centre(tree.leaf(i));
+  return leaf_node;
+}
 
-  // Pass 2: the tets.
+// Pass 2: the tets of each kept leaf at its offsets, each unit's triangles joined to the
+// leaf's centre node, positively oriented.
+void fill_tets(const LinearOctree& tree, const std::vector<char>& keep, const SortedKeys& corners,
+               const SortedKeys& unit_centres, const std::vector<std::int64_t>& offset,
+               const std::vector<Index>& leaf_node, TetMesh& mesh) {
+  const Index n = tree.size();
+  const Index nc = Index(corners.keys().size());
   const std::int64_t total = offset[size_t(n)];
   OM_ASSERT(total < std::int64_t(1) << 31, "tetrahedralise: more tets than Index holds");
   mesh.tets.resize(size_t(total));
@@ -239,6 +255,19 @@ TetMesh tetrahedralise(const LinearOctree& tree, const Frame& frame,
       OM_ASSERT(at == offset[size_t(i) + 1], "tetrahedralise: count and fill disagree");
     }
   }
+}
+
+}  // namespace
+
+TetMesh tetrahedralise(const LinearOctree& tree, const Frame& frame,
+                       const std::vector<char>& keep) {
+  check_keep(tree, keep);
+  const SortedKeys corners = all_leaf_corners(tree);
+  std::vector<std::int64_t> offset;
+  const SortedKeys unit_centres = count_tets(tree, keep, corners, offset);
+  TetMesh mesh;
+  const std::vector<Index> leaf_node = place_nodes(tree, frame, keep, corners, unit_centres, mesh);
+  fill_tets(tree, keep, corners, unit_centres, offset, leaf_node, mesh);
   return mesh;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Options of a whole run: one struct per stage, composed. Command-line and INI keys are
-// `<stage>.<field-with-dashes>` (see apps/octometric/command_line.cpp).
+// `<stage>.<field-with-dashes>` (see apps/octometric/stage_options.hpp).
 #include "curvature/estimate_curvatures.hpp"
 #include "hexmesh/options.hpp"
 #include "metric/options.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Quadros's interpolation of source points on the lattice (papers/quadros-skeleton-sizing.txt
+// Quadros's interpolation of source points on the lattice (Quadros et al., IMR 2004,
 // §9, Eqs. 12–13). At each solid lattice point p (leaf centre; the paper's
 // bnd-lattice-nodes, here every boundary and interior leaf since the field sizes a volume):
 //  1. per source type k, the sources whose scope covers p (|p − c_i| ≤ scope_i) give

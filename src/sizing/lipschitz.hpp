@@ -1,5 +1,5 @@
 #pragma once
-// α-Lipschitz smoothing of a size field on the lattice (papers/quadros-skeleton-sizing.txt
+// α-Lipschitz smoothing of a size field on the lattice (Quadros et al., IMR 2004,
 // §3 and §9): afterwards |s_i − s_j| ≤ α |p_i − p_j| on every face pair (i, j) of the
 // solid's leaves. The paper's digital filters first, a round at a time:
 //  - a median filter (round 1 only, `median_passes` sweeps): s_n ← the lower median of

@@ -1,5 +1,5 @@
 #pragma once
-// Options of the sizing stage (DESIGN.md stage 6): Zhu's size functions and Quadros's
+// Options of the sizing stage (doc/design.md §6): Zhu's size functions and Quadros's
 // source points, keys `sizing.<name>`. Everything is off by default.
 #include "sizing/quadros_options.hpp"
 #include "sizing/zhu_options.hpp"

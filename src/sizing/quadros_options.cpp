@@ -1,20 +1,15 @@
 #include "sizing/quadros_options.hpp"
 
 #include <cmath>
-#include <sstream>
+#include <numbers>
 #include <string>
 
-#include "core/error.hpp"
+#include "core/option_error.hpp"
 
 namespace octometric::sizing {
 namespace {
 
-template <typename T>
-[[noreturn]] void bad(const std::string& key, T value, const std::string& range) {
-  std::ostringstream s;
-  s << "--sizing." << key << " = " << value << ": must be " << range;
-  throw BadOption(s.str());
-}
+constexpr OptionError bad{"sizing"};
 
 bool positive(double v) {
   return std::isfinite(v) && v > 0;
@@ -34,7 +29,7 @@ void QuadrosOptions::validate() const {
   if (!positive(cells_across)) bad("cells-across", cells_across, "> 0");
   if (!positive(skeleton_scope)) bad("skeleton-scope", skeleton_scope, "> 0");
   if (!(curvature_angle > 0 && curvature_angle <= std::numbers::pi))
-    bad("curvature-sources-angle", curvature_angle * 180 / std::numbers::pi, "in (0, 180] degrees");
+    bad("curvature-sources-angle", to_degrees(curvature_angle), "in (0, 180] degrees");
   if (!positive(curvature_scope)) bad("curvature-scope", curvature_scope, "> 0");
   if (!(std::isfinite(curve_divisions) && curve_divisions >= 1))
     bad("curve-divisions", curve_divisions, ">= 1");

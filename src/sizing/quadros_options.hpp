@@ -1,9 +1,9 @@
 #pragma once
-// Options of Quadros's skeleton-based sizing (papers/quadros-skeleton-sizing.txt §7–9;
-// DESIGN.md stage 6); keys `sizing.<name>` (dashes for underscores). The three source
+// Options of Quadros's skeleton-based sizing (Quadros et al., IMR 2004, §7–9;
+// doc/design.md §6); keys `sizing.<name>` (dashes for underscores). The three source
 // types are off by default: with none on, the field is d_max everywhere and the pipeline
 // need not run the step at all.
-#include <numbers>
+#include "core/angles.hpp"
 
 namespace octometric::sizing {
 
@@ -31,8 +31,8 @@ struct QuadrosOptions {
 
   // Curvature sources (Eq. 11): h = 2 R_min sin(θ/2), R_min = 1 / |κ1|; scope =
   // curvature_scope · h (after truncation to [d_min, d_max]).
-  double curvature_angle = std::numbers::pi / 8;  ///< sizing.curvature-sources-angle (θ, radians)
-  double curvature_scope = 2;                     ///< sizing.curvature-scope
+  double curvature_angle = to_radians(22.5);  ///< sizing.curvature-sources-angle (θ, radians)
+  double curvature_scope = 2;                 ///< sizing.curvature-scope
 
   // Curve-length sources: s = L / curve_divisions (the paper: half the length, 2), at
   // max(curve_divisions, ⌈L / s⌉) equally spaced points; scope = curve_scope · s (after

@@ -1,6 +1,6 @@
 #pragma once
-// Quadros's skeleton-based sizing end to end (papers/quadros-skeleton-sizing.txt §7–9;
-// DESIGN.md stage 6): the source points of the types turned on (source_points.hpp), their
+// Quadros's skeleton-based sizing end to end (Quadros et al., IMR 2004, §7–9;
+// doc/design.md §6): the source points of the types turned on (source_points.hpp), their
 // interpolation on the octree's leaf centres by Eqs. 12–13 (interpolate_sources.hpp), and
 // the α-Lipschitz smoothing over the face pairs (lipschitz.hpp). An isotropic size per
 // leaf, to be combined with the geometric metric by intersection (the minimum).

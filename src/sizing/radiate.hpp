@@ -1,6 +1,6 @@
 #pragma once
 // Radiation of sizes from source entities (Zhu, Blacker & Smith, "Background overlay grid
-// size functions", §2.1 and §4.2; DESIGN.md stage 6), in closed form and exactly.
+// size functions", IMR 2002, §2.1 and §4.2; doc/design.md §6), in closed form and exactly.
 //
 // §4.2 grows a size s (the source's) towards a point at distance R by a loop: intervals
 // [R_n, R_n+1] with sizes S_n at R_n and S_n+1 at R_n+1, starting from R_0 = 0,

@@ -1,5 +1,5 @@
 #pragma once
-// Source points of Quadros's sizing (papers/quadros-skeleton-sizing.txt §7, Fig. 11): a
+// Source points of Quadros's sizing (Quadros et al., IMR 2004, §7, Fig. 11): a
 // centre c, a size s at c, a scope (radius of influence) and a local sizing function f
 // giving the size at distance d ≤ scope from c. Three types, each its own sizing function
 // in Eq. 12:

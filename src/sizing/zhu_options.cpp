@@ -6,17 +6,16 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "core/option_error.hpp"
 
 namespace octometric::sizing {
 namespace {
 
-template <typename T>
-[[noreturn]] void bad(const std::string& key, T value, const std::string& range) {
-  std::ostringstream s;
-  s << "--sizing." << key << " = " << value << ": must be " << range;
-  throw BadOption(s.str());
-}
+constexpr OptionError bad{"sizing"};
+
+constexpr EnumName<ProximitySide> kProximitySides[] = {{ProximitySide::inside, "inside"},
+                                                       {ProximitySide::outside, "outside"},
+                                                       {ProximitySide::both, "both"}};
 
 [[noreturn]] void bad_fixed(const std::string& text, const std::string& why) {
   throw BadOption("--sizing.fixed = " + text + ": " + why +
@@ -52,21 +51,11 @@ void check_limit(const std::string& key, double limit) {
 }  // namespace
 
 const char* to_string(ProximitySide side) {
-  switch (side) {
-    case ProximitySide::inside:
-      return "inside";
-    case ProximitySide::outside:
-      return "outside";
-    case ProximitySide::both:
-      return "both";
-  }
-  return "inside";
+  return enum_name(kProximitySides, side);
 }
 
 ProximitySide parse_proximity_side(const std::string& text) {
-  for (auto s : {ProximitySide::inside, ProximitySide::outside, ProximitySide::both})
-    if (text == to_string(s)) return s;
-  throw BadOption("--sizing.proximity-side = " + text + ": must be inside, outside or both");
+  return parse_enum(kProximitySides, bad, "proximity-side", text);
 }
 
 FixedSize parse_fixed_size(const std::string& text) {
@@ -138,7 +127,7 @@ void ZhuOptions::validate() const {
   check_growth("fixed-growth", fixed_growth);
   check_limit("fixed-limit", fixed_limit);
   if (!(curvature_angle > 0 && curvature_angle < std::numbers::pi))
-    bad("curvature-angle", curvature_angle * 180 / std::numbers::pi, "in (0, 180) degrees");
+    bad("curvature-angle", to_degrees(curvature_angle), "in (0, 180) degrees");
   check_growth("curvature-growth", curvature_growth);
   check_limit("curvature-limit", curvature_limit);
   if (!(std::isfinite(proximity_cells) && proximity_cells > 0))

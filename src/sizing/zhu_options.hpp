@@ -1,12 +1,12 @@
 #pragma once
-// Options of Zhu's size functions (papers/zhu-background-grid-size-functions.txt §2–4;
-// DESIGN.md stage 6); keys `sizing.<name>` (dashes for underscores). All three size
+// Options of Zhu's size functions (Zhu, Blacker & Smith, IMR 2002, §2–4;
+// doc/design.md §6); keys `sizing.<name>` (dashes for underscores). All three size
 // functions are off by default (no fixed sizes, curvature and proximity false), so a run
 // without these keys is unchanged. A limit of 0 means the octree's h_max (ZhuInputs::h_max).
-#include <numbers>
 #include <string>
 #include <vector>
 
+#include "core/angles.hpp"
 #include "core/types.hpp"
 #include "sizing/radiate.hpp"
 
@@ -48,9 +48,9 @@ struct ZhuOptions {
 
   /// sizing.curvature: S = 2 sin(θ/2) / ρ_max on every triangle (§3.2).
   bool curvature = false;
-  double curvature_angle = std::numbers::pi / 9;  ///< sizing.curvature-angle (θ; radians, 20°)
-  double curvature_growth = 1.2;                  ///< sizing.curvature-growth
-  double curvature_limit = 0;                     ///< sizing.curvature-limit (0: h_max)
+  double curvature_angle = to_radians(20);  ///< sizing.curvature-angle (θ; radians, 20°)
+  double curvature_growth = 1.2;            ///< sizing.curvature-growth
+  double curvature_limit = 0;               ///< sizing.curvature-limit (0: h_max)
 
   /// sizing.proximity: S = d_gap / N on faces (face–face) and on patch boundaries
   /// (edge–edge within a patch) (§3.3).

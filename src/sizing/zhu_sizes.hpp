@@ -1,6 +1,6 @@
 #pragma once
-// Zhu's three size functions (papers/zhu-background-grid-size-functions.txt; DESIGN.md
-// stage 6) on the octree's leaves, Zhu's background grid: the sizes on the sources
+// Zhu's three size functions (Zhu, Blacker & Smith, IMR 2002; doc/design.md
+// §6) on the octree's leaves, Zhu's background grid: the sizes on the sources
 // (§3, "initialisation") radiated to every solid leaf centre (§4.2, radiate.hpp).
 //  - fixed (§2.1.1, §3.1): a constant size on patches, inside a box or at points;
 //  - curvature (§2.2.2, §3.2): S = 2 sin(θ/2) / ρ_max per triangle, ρ_max the largest

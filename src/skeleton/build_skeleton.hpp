@@ -1,5 +1,5 @@
 #pragma once
-// The skeleton stage (Tchon §2.3, §3.3, §4.2; DESIGN.md stages 4–5): chessboard distance
+// The skeleton stage (Tchon §2.3, §3.3, §4.2; doc/design.md §4): chessboard distance
 // transform, maximal cells, separation-angle pruning, thickness τ diffused from the
 // kept cells. See distance_transform.hpp, medial_cells.hpp and thickness.hpp for each
 // step and doc/skeleton.md for the readings of the paper made here.

@@ -1,8 +1,8 @@
 #pragma once
 // Options of the skeleton stage; keys `skeleton.<name>` (dashes for underscores).
-#include <cmath>
-#include <numbers>
 #include <string>
+
+#include "core/angles.hpp"
 
 namespace octometric::skeleton {
 
@@ -18,14 +18,9 @@ const char* to_string(ThicknessFrom t);
 /// Inverse of to_string; throws BadOption naming the key for anything else.
 ThicknessFrom parse_thickness_from(const std::string& text);
 
-/// Radians to degrees, rounded to 1e-9° so that 2π/3 prints as 120.
-inline double to_degrees(double radians) {
-  return std::round(radians * (180 / std::numbers::pi) * 1e9) / 1e9;
-}
-
 struct Options {
   /// Skeleton cells whose separation angle is below this are pruned (radians; 120°).
-  double prune_angle = 2 * std::numbers::pi / 3;
+  double prune_angle = to_radians(120);
   ThicknessFrom thickness_from = ThicknessFrom::euclidean;
   /// The thickness system is solved until one more sweep of Eq. 2 would change no τ by
   /// more than this fraction of the largest τ (thickness.hpp). The error in τ is then

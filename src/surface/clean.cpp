@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/assert.hpp"
+#include "core/compact_vertices.hpp"
 
 namespace octometric::surface {
 namespace {
@@ -26,21 +27,13 @@ bool degenerate(const TriangleMesh& mesh, Index f, double area_tolerance) {
   return !(area > 0) || area < area_tolerance || !(area > kRoundingArea * longest2);
 }
 
-}  // namespace
-
-CleanReport remove_degenerate_triangles(TriangleMesh& mesh, double area_tolerance) {
+// Clears keep[f] for the triangles that repeat the vertex set of an earlier kept one;
+// returns how many. Triangles bucketed by their lowest vertex (counting sort, triangle
+// order kept), then compared on the two others inside each bucket.
+Index drop_duplicate_triangles(const TriangleMesh& mesh, std::vector<std::uint8_t>& keep) {
   const Index nF = mesh.num_triangles();
   const Index nV = mesh.num_vertices();
-  CleanReport rep;
-  std::vector<std::uint8_t> keep(static_cast<size_t>(nF), 1);
-  for (Index f = 0; f < nF; ++f)
-    if (degenerate(mesh, f, area_tolerance)) {
-      keep[f] = 0;
-      ++rep.removed_degenerate;
-    }
-
-  // Duplicates: triangles bucketed by their lowest vertex (counting sort, triangle order
-  // kept), then compared on the two others inside each bucket.
+  Index removed = 0;
   std::vector<Index> start(static_cast<size_t>(nV) + 1, 0);
   std::vector<std::uint64_t> rest(static_cast<size_t>(nF));  // (mid << 32) | high
   for (Index f = 0; f < nF; ++f) {
@@ -69,7 +62,7 @@ CleanReport remove_degenerate_triangles(TriangleMesh& mesh, double area_toleranc
         for (Index j = b; j < i; ++j)
           if (keep[bucket[j]] && rest[bucket[j]] == rest[bucket[i]]) {
             keep[bucket[i]] = 0;
-            ++rep.removed_duplicate;
+            ++removed;
             break;
           }
     } else {
@@ -79,33 +72,48 @@ CleanReport remove_degenerate_triangles(TriangleMesh& mesh, double area_toleranc
       for (size_t i = 1; i < sorted.size(); ++i)
         if (sorted[i].first == sorted[i - 1].first) {
           keep[sorted[i].second] = 0;
-          ++rep.removed_duplicate;
+          ++removed;
         }
     }
   }
+  return removed;
+}
+
+}  // namespace
+
+CleanReport remove_degenerate_triangles(TriangleMesh& mesh, double area_tolerance) {
+  const Index nF = mesh.num_triangles();
+  const Index nV = mesh.num_vertices();
+  CleanReport rep;
+  std::vector<std::uint8_t> keep(static_cast<size_t>(nF), 1);
+  for (Index f = 0; f < nF; ++f)
+    if (degenerate(mesh, f, area_tolerance)) {
+      keep[f] = 0;
+      ++rep.removed_degenerate;
+    }
+  rep.removed_duplicate = drop_duplicate_triangles(mesh, keep);
 
   // Compact triangles (order kept) and vertices (order kept, unreferenced dropped).
   rep.tri_old2new.assign(static_cast<size_t>(nF), -1);
-  std::vector<Index> v_old2new(static_cast<size_t>(nV), -1);
-  Index n_tri = 0;
+  std::vector<Index> kept_triangles;
   for (Index f = 0; f < nF; ++f)
     if (keep[f]) {
-      rep.tri_old2new[f] = n_tri++;
-      for (int c = 0; c < 3; ++c) v_old2new[mesh.F(f, c)] = 0;
+      rep.tri_old2new[f] = Index(kept_triangles.size());
+      kept_triangles.push_back(f);
     }
-  Index n_vert = 0;
-  for (Index v = 0; v < nV; ++v)
-    if (v_old2new[v] == 0) v_old2new[v] = n_vert++;
-  rep.removed_unreferenced_vertices = nV - n_vert;
+  const Index n_tri = Index(kept_triangles.size());
+  const VertexCompaction vertices = compact_vertices(
+      nV, n_tri, 3, [&](Index t, int c) { return mesh.F(kept_triangles[size_t(t)], c); });
+  const std::vector<Index>& v_old2new = vertices.old2new;
+  rep.removed_unreferenced_vertices = nV - vertices.kept;
 
   TriangleMesh out;
-  out.V.resize(n_vert, 3);
+  out.V.resize(vertices.kept, 3);
   for (Index v = 0; v < nV; ++v)
     if (v_old2new[v] >= 0) out.V.row(v_old2new[v]) = mesh.V.row(v);
   out.F.resize(n_tri, 3);
-  for (Index f = 0; f < nF; ++f)
-    if (keep[f])
-      for (int c = 0; c < 3; ++c) out.F(rep.tri_old2new[f], c) = v_old2new[mesh.F(f, c)];
+  for (Index t = 0; t < n_tri; ++t)
+    for (int c = 0; c < 3; ++c) out.F(t, c) = v_old2new[mesh.F(kept_triangles[size_t(t)], c)];
   mesh = std::move(out);
   return rep;
 }

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/angles.hpp"
 #include "core/assert.hpp"
 #include "core/disjoint_sets.hpp"
 #include "surface/topology.hpp"
@@ -21,7 +22,10 @@ std::uint64_t edge_key(Index a, Index b) {
 
 }  // namespace
 
-FeatureEdges find_feature_edges(const TriangleMesh& mesh, double angle_threshold_deg) {
+FeatureEdges find_feature_edges(const TriangleMesh& mesh, double angle_threshold) {
+  // The test below is in degrees, against the threshold as it was given (to_degrees gives
+  // back a typed value exactly).
+  const double angle_threshold_deg = to_degrees(angle_threshold);
   const MeshEdges me = mesh_edges(mesh);
   const Index nF = mesh.num_triangles();
   std::vector<Vec3> normal(static_cast<size_t>(nF));

@@ -1,5 +1,5 @@
 #pragma once
-// Sharp feature edges and the patches they bound (DESIGN.md stage 1): an interior
+// Sharp feature edges and the patches they bound (doc/design.md §1): an interior
 // edge is sharp when the angle between its two triangles' normals exceeds the threshold;
 // open and non-manifold edges are always feature edges. Patches are the classes of
 // triangles connected across non-feature edges. Everything here is O(#V + #F).
@@ -14,9 +14,10 @@ struct FeatureEdges {
   std::vector<double> angle_deg;  ///< #E dihedral (normal) angle, 180 for open/non-manifold
 };
 
-/// The angle of an inconsistently oriented pair is measured as if it were consistent
-/// (one normal reversed), so orientation defects do not show up as creases.
-FeatureEdges find_feature_edges(const TriangleMesh& mesh, double angle_threshold_deg);
+/// The edges whose dihedral angle exceeds `angle_threshold` (radians; the angles returned
+/// are degrees). The angle of an inconsistently oriented pair is measured as if it were
+/// consistent (one normal reversed), so orientation defects do not show up as creases.
+FeatureEdges find_feature_edges(const TriangleMesh& mesh, double angle_threshold);
 
 /// Number of feature curves: maximal chains of feature edges between corners (vertices
 /// whose feature-edge degree is not 2), plus closed loops without a corner. A box has

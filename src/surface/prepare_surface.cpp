@@ -92,7 +92,7 @@ PreparedSurface prepare_surface(const TriangleMesh& input, const Options& option
 
   if (options.orient) out.flipped_triangles = orient_consistently(out.mesh);
   out.topology = analyze_topology(out.mesh);
-  out.features = find_feature_edges(out.mesh, options.feature_angle_deg);
+  out.features = find_feature_edges(out.mesh, options.feature_angle);
   out.patches = segment_patches(out.mesh, out.features);
   return out;
 }

@@ -227,15 +227,14 @@ MeshEdges mesh_edges(const TriangleMesh& mesh) {
   return me;
 }
 
-TopologyReport analyze_topology(const TriangleMesh& mesh) {
-  const Index nF = mesh.num_triangles();
-  const Index nV = mesh.num_vertices();
-  const MeshEdges me = mesh_edges(mesh);
-  TopologyReport rep;
+namespace {
 
-  // Manifold edges: components, consistency and fans (corners joined at both ends of
-  // the edge; the corner classes left are the fans around each vertex).
-  UnionFind tri(nF), corner(3 * nF);
+// Joins the triangles across every edge (`tri`: the components) and the corners at both
+// ends of each manifold edge (`corner`: the corner classes left are the fans around each
+// vertex); counts the manifold edges whose two triangles disagree.
+void join_across_edges(const TriangleMesh& mesh, const MeshEdges& me, UnionFind& tri,
+                       UnionFind& corner, TopologyReport& rep) {
+  const Index nF = mesh.num_triangles();
   for (Index h = 0; h < 3 * nF; ++h) {
     const Index m = me.mate[h];
     if (m < h) continue;  // no mate, or seen from the other side
@@ -253,8 +252,12 @@ TopologyReport analyze_topology(const TriangleMesh& mesh) {
     if (me.valence(e) > 2)
       for (Index i = me.offsets[e] + 1; i < me.offsets[e + 1]; ++i)
         tri.unite(me.halfedges[me.offsets[e]] / 3, me.halfedges[i] / 3);
+}
 
-  // Components numbered by lowest triangle (the root comes first in index order).
+// Numbers the components by lowest triangle (the root comes first in index order):
+// rep.tri2component, rep.components, one empty rep.component each; returns each
+// component's lowest triangle.
+std::vector<Index> number_components(Index nF, UnionFind& tri, TopologyReport& rep) {
   rep.tri2component.resize(static_cast<size_t>(nF));
   std::vector<Index> root_triangle;
   for (Index f = 0; f < nF; ++f) {
@@ -265,47 +268,69 @@ TopologyReport analyze_topology(const TriangleMesh& mesh) {
     }
     rep.tri2component[f] = rep.tri2component[r];
   }
-  const auto nC = static_cast<Index>(root_triangle.size());
-  rep.components = nC;
-  rep.component.assign(static_cast<size_t>(nC), ComponentReport{});
+  rep.components = static_cast<Index>(root_triangle.size());
+  rep.component.assign(static_cast<size_t>(rep.components), ComponentReport{});
+  return root_triangle;
+}
 
-  // Per-component triangles, edges, open / non-manifold edges and volume.
-  std::vector<Index> comp_edges(static_cast<size_t>(nC), 0), comp_nm(static_cast<size_t>(nC), 0);
-  std::vector<double> vol6(static_cast<size_t>(nC), 0.0);
-  std::vector<Vec3> origin(static_cast<size_t>(nC));
-  for (Index c = 0; c < nC; ++c) origin[c] = mesh.corner(root_triangle[c], 0);
+// Per-component counts the Euler characteristic and the closure need.
+struct ComponentCounts {
+  std::vector<Index> edges, nonmanifold_edges, fans;
+  std::vector<double> vol6;  ///< 6 × signed volume
+};
+
+// Per component: triangles, edges, open and non-manifold edges (each counted once, also
+// into the mesh's totals) and 6 × the signed volume relative to its lowest triangle's
+// first corner.
+void count_triangles_and_edges(const TriangleMesh& mesh, const MeshEdges& me,
+                               const std::vector<Index>& root_triangle, TopologyReport& rep,
+                               ComponentCounts& counts) {
+  const Index nF = mesh.num_triangles();
+  const auto nC = static_cast<size_t>(rep.components);
+  counts.edges.assign(nC, 0);
+  counts.nonmanifold_edges.assign(nC, 0);
+  counts.vol6.assign(nC, 0.0);
+  std::vector<Vec3> origin(nC);
+  for (size_t c = 0; c < nC; ++c) origin[c] = mesh.corner(root_triangle[c], 0);
   for (Index f = 0; f < nF; ++f) {
     const Index comp = rep.tri2component[f];
     ComponentReport& cr = rep.component[comp];
     ++cr.triangles;
-    vol6[comp] += det6(mesh, f, origin[comp]);
+    counts.vol6[comp] += det6(mesh, f, origin[comp]);
     for (int c = 0; c < 3; ++c) {
       const Index h = 3 * f + c;
       const Index m = me.mate[h];
       if (m >= 0) {
-        if (h < m) ++comp_edges[comp];
+        if (h < m) ++counts.edges[comp];
         continue;
       }
       const Index e = me.halfedge2edge[h];
       if (me.valence(e) == 1) {
-        ++comp_edges[comp];
+        ++counts.edges[comp];
         ++cr.open_edges;
         ++rep.open_edges;
       } else if (me.halfedges[me.offsets[e]] == h) {  // non-manifold, counted once
-        ++comp_edges[comp];
-        ++comp_nm[comp];
+        ++counts.edges[comp];
+        ++counts.nonmanifold_edges[comp];
         ++rep.nonmanifold_edges;
       }
     }
   }
+}
 
-  // Fans per vertex and per component; vertices per component (a vertex shared by
-  // components, necessarily non-manifold, counts in each).
-  std::vector<Index> fans(static_cast<size_t>(nV), 0), comp_fans(static_cast<size_t>(nC), 0);
+// Fans per vertex and per component; vertices per component (a vertex shared by
+// components, necessarily non-manifold, counts in each); unreferenced and non-manifold
+// vertices.
+void count_fans_and_vertices(const TriangleMesh& mesh, UnionFind& corner, TopologyReport& rep,
+                             ComponentCounts& counts) {
+  const Index nF = mesh.num_triangles();
+  const Index nV = mesh.num_vertices();
+  std::vector<Index> fans(static_cast<size_t>(nV), 0);
+  counts.fans.assign(static_cast<size_t>(rep.components), 0);
   for (Index i = 0; i < 3 * nF; ++i)
     if (corner.find(i) == i) {
       ++fans[mesh.F(i / 3, i % 3)];
-      ++comp_fans[rep.tri2component[i / 3]];
+      ++counts.fans[rep.tri2component[i / 3]];
     }
   std::vector<std::pair<Index, Index>> shared;  // (vertex, component) at non-manifold vertices
   for (Index i = 0; i < 3 * nF; ++i)
@@ -323,8 +348,11 @@ TopologyReport analyze_topology(const TriangleMesh& mesh) {
     if (fans[v] == 0) ++rep.unreferenced_vertices;
     if (fans[v] > 1) ++rep.nonmanifold_vertices;
   }
+}
 
-  // Orientability: a parity conflict in any orientation region of the component.
+// Orientability: a parity conflict in any orientation region of the component.
+void mark_non_orientable(const TriangleMesh& mesh, const MeshEdges& me, TopologyReport& rep) {
+  const Index nF = mesh.num_triangles();
   const OrientationRegions regions = orientation_regions(mesh, me);
   std::vector<std::uint8_t> region_seen(static_cast<size_t>(regions.count), 0);
   for (Index f = 0; f < nF; ++f) {
@@ -333,16 +361,36 @@ TopologyReport analyze_topology(const TriangleMesh& mesh) {
     region_seen[reg] = 1;
     if (!regions.orientable[reg]) rep.component[rep.tri2component[f]].orientable = false;
   }
+}
 
-  for (Index comp = 0; comp < nC; ++comp) {
+// Per component: the signed volume, whether it is closed and, for a closed orientable
+// one, its genus from the Euler characteristic χ = V − E + F (fans counting as vertices).
+void finish_components(const ComponentCounts& counts, TopologyReport& rep) {
+  for (Index comp = 0; comp < rep.components; ++comp) {
     ComponentReport& cr = rep.component[comp];
-    cr.signed_volume = vol6[comp] / 6.0;
-    cr.closed = cr.open_edges == 0 && comp_nm[comp] == 0;
+    cr.signed_volume = counts.vol6[comp] / 6.0;
+    cr.closed = cr.open_edges == 0 && counts.nonmanifold_edges[comp] == 0;
     if (cr.closed && cr.orientable) {
-      const Index chi = comp_fans[comp] - comp_edges[comp] + cr.triangles;
+      const Index chi = counts.fans[comp] - counts.edges[comp] + cr.triangles;
       if (chi <= 2 && (2 - chi) % 2 == 0) cr.genus = (2 - chi) / 2;
     }
   }
+}
+
+}  // namespace
+
+TopologyReport analyze_topology(const TriangleMesh& mesh) {
+  const Index nF = mesh.num_triangles();
+  const MeshEdges me = mesh_edges(mesh);
+  TopologyReport rep;
+  UnionFind tri(nF), corner(3 * nF);
+  join_across_edges(mesh, me, tri, corner, rep);
+  const std::vector<Index> root_triangle = number_components(nF, tri, rep);
+  ComponentCounts counts;
+  count_triangles_and_edges(mesh, me, root_triangle, rep, counts);
+  count_fans_and_vertices(mesh, corner, rep, counts);
+  mark_non_orientable(mesh, me, rep);
+  finish_components(counts, rep);
   return rep;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Topology report of a triangle mesh: the defects a meshing user needs to know about.
-// Definitions (the ones of shared/models/README.md): an open edge is used by exactly one
+// Definitions (the ones doc/surface.md reports against): an open edge is used by exactly one
 // triangle, a non-manifold edge by more than two, an inconsistent edge is a manifold
 // edge whose two triangles traverse it in the same direction.
 // Precondition of everything here: indices in [0, #V); triangles with a repeated index

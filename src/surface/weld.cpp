@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/assert.hpp"
+#include "core/compact_vertices.hpp"
 #include "core/disjoint_sets.hpp"
 
 namespace octometric::surface {
@@ -110,155 +111,197 @@ std::uint64_t hash_cell(const Cell& c) {
                static_cast<std::uint64_t>(c[2]));
 }
 
-}  // namespace
-
-WeldResult weld_vertices(const TriangleMesh& mesh, double tolerance) {
+// Pass 1 of the weld: exact duplicates (most of an STL soup) collapse onto their first
+// copy (parent[v] = that copy), so the tolerance pass sees each position once. Returns
+// the used, finite vertices that are first copies, ascending.
+std::vector<Index> collapse_exact_duplicates(const TriangleMesh& mesh,
+                                             const std::vector<Index>& used_old2new,
+                                             std::vector<Index>& parent) {
   const Index nV = mesh.num_vertices();
-  const Index nF = mesh.num_triangles();
-  std::vector<std::uint8_t> used(static_cast<size_t>(nV), 0);
-  for (Index f = 0; f < nF; ++f)
-    for (int c = 0; c < 3; ++c) {
-      const Index v = mesh.F(f, c);
-      OM_ASSERT(v >= 0 && v < nV, "triangle index out of range");
-      used[v] = 1;
-    }
   auto finite = [&](Index v) {
     return std::isfinite(mesh.V(v, 0)) && std::isfinite(mesh.V(v, 1)) &&
            std::isfinite(mesh.V(v, 2));
   };
-
-  // Pass 1: exact duplicates (most of an STL soup) collapse onto their first copy, so
-  // the tolerance pass below sees each position once.
-  std::vector<Index> parent(static_cast<size_t>(nV));
   std::vector<Index> unique;
   unique.reserve(static_cast<size_t>(nV));
-  {
-    // Hashes first, so the table slot of a vertex a few steps ahead can be prefetched:
-    // the inserts are bound by memory latency, not by arithmetic.
-    std::vector<std::uint64_t> hash(static_cast<size_t>(nV), 0);
-    std::vector<Index> todo;
-    todo.reserve(static_cast<size_t>(nV));
-    for (Index v = 0; v < nV; ++v) {
-      parent[v] = v;
-      if (!used[v] || !finite(v)) continue;
-      const double* p = &mesh.V(v, 0);
-      hash[v] = hash3(bits(p[0]), bits(p[1]), bits(p[2]));
-      todo.push_back(v);
-    }
-    IdTable table(todo.size() / 8);
-    for (size_t i = 0; i < todo.size(); ++i) {
-      if (i + kPrefetch < todo.size()) table.prefetch(hash[todo[i + kPrefetch]]);
-      const Index v = todo[i];
-      const double* p = &mesh.V(v, 0);
-      const Index rep = table.find_or_insert(hash[v], v, [&](Index w) {
-        const double* q = &mesh.V(w, 0);
-        return p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
-      });
-      parent[v] = rep;
-      if (rep == v) unique.push_back(v);
+  // Hashes first, so the table slot of a vertex a few steps ahead can be prefetched:
+  // the inserts are bound by memory latency, not by arithmetic.
+  std::vector<std::uint64_t> hash(static_cast<size_t>(nV), 0);
+  std::vector<Index> todo;
+  todo.reserve(static_cast<size_t>(nV));
+  for (Index v = 0; v < nV; ++v) {
+    parent[v] = v;
+    if (used_old2new[v] < 0 || !finite(v)) continue;
+    const double* p = &mesh.V(v, 0);
+    hash[v] = hash3(bits(p[0]), bits(p[1]), bits(p[2]));
+    todo.push_back(v);
+  }
+  IdTable table(todo.size() / 8);
+  for (size_t i = 0; i < todo.size(); ++i) {
+    if (i + kPrefetch < todo.size()) table.prefetch(hash[todo[i + kPrefetch]]);
+    const Index v = todo[i];
+    const double* p = &mesh.V(v, 0);
+    const Index rep = table.find_or_insert(hash[v], v, [&](Index w) {
+      const double* q = &mesh.V(w, 0);
+      return p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
+    });
+    parent[v] = rep;
+    if (rep == v) unique.push_back(v);
+  }
+  return unique;
+}
+
+constexpr double kCell = 8;  // hash grid cell = kCell × tolerance
+
+// The distinct positions `unique` bucketed into a hash grid of cells kCell × tolerance:
+// per cell a list threaded through `next`, found by its key through `table`.
+struct CellGrid {
+  struct Entry {
+    Cell key;
+    Index head;  // first vertex of the cell's list in `next`
+  };
+  explicit CellGrid(size_t positions) : table(positions) {}
+  std::vector<Entry> cells;
+  std::vector<Index> next;  // #V: the next vertex of the same cell, -1 at the end
+  std::vector<Cell> key;    // per entry of `unique`: its cell
+  IdTable table;            // cell key -> index in `cells`
+};
+
+// Buckets the positions (table look-ups prefetched); each cell's list runs in reverse
+// order of `unique`, the last position first.
+void bucket_positions(const TriangleMesh& mesh, const std::vector<Index>& unique, double inv_cell,
+                      CellGrid& grid) {
+  const size_t nU = unique.size();
+  grid.next.assign(static_cast<size_t>(mesh.num_vertices()), -1);
+  grid.key.resize(nU);
+  std::vector<std::uint64_t> hash(nU);
+  for (size_t i = 0; i < nU; ++i) {
+    grid.key[i] = cell_of(&mesh.V(unique[i], 0), inv_cell);
+    hash[i] = hash_cell(grid.key[i]);
+  }
+  for (size_t i = 0; i < nU; ++i) {
+    if (i + kPrefetch < nU) grid.table.prefetch(hash[i + kPrefetch]);
+    const Index v = unique[i];
+    const Index id =
+        grid.table.find_or_insert(hash[i], static_cast<Index>(grid.cells.size()),
+                                  [&](Index c) { return grid.cells[c].key == grid.key[i]; });
+    if (id == static_cast<Index>(grid.cells.size())) {
+      grid.cells.push_back({grid.key[i], v});
+    } else {
+      grid.next[v] = grid.cells[id].head;
+      grid.cells[id].head = v;
     }
   }
+}
 
-  // Pass 2: hash grid of cell = kCell × tolerance. Pairs inside a cell are all tested;
-  // a point looks into a neighbouring cell only when it lies within the tolerance of
-  // the face, edge or corner they share (rarely, cells being large), which keeps the
-  // number of table look-ups near one per position.
-  if (tolerance > 0 && std::isfinite(tolerance) && unique.size() > 1) {
-    constexpr double kCell = 8;
-    const double inv_cell = 1.0 / (kCell * tolerance);
-    const double tol2 = tolerance * tolerance;
-    // Margins in cell units, widened a little against rounding; extra look-ups are safe.
-    const double near_lo = 1.0 / kCell + 1e-6, near_hi = 1.0 - near_lo;
-    struct CellEntry {
-      Cell key;
-      Index head;  // first vertex of the cell's list in `next`
-    };
-    std::vector<CellEntry> cells;
-    std::vector<Index> next(static_cast<size_t>(nV), -1);
-    const size_t nU = unique.size();
-    std::vector<Cell> key(nU);
-    std::vector<std::uint64_t> hash(nU);
-    for (size_t i = 0; i < nU; ++i) {
-      key[i] = cell_of(&mesh.V(unique[i], 0), inv_cell);
-      hash[i] = hash_cell(key[i]);
+// A position's look-up into a neighbouring cell.
+struct CellQuery {
+  Cell key;
+  std::uint64_t hash;
+  Index v;
+};
+
+// The neighbour cells each position must look into: those whose shared face, edge or
+// corner lies within `near_lo` cell units of it (margins widened a little against
+// rounding; extra look-ups are safe).
+std::vector<CellQuery> neighbour_cell_queries(const TriangleMesh& mesh,
+                                              const std::vector<Index>& unique,
+                                              const CellGrid& grid, double inv_cell,
+                                              double near_lo) {
+  const double near_hi = 1.0 - near_lo;
+  std::vector<CellQuery> queries;
+  for (size_t i = 0; i < unique.size(); ++i) {
+    const double* p = &mesh.V(unique[i], 0);
+    const Cell& key = grid.key[i];
+    int lo[3], hi[3];
+    bool any = false;
+    for (int k = 0; k < 3; ++k) {
+      const double frac = p[k] * inv_cell - static_cast<double>(key[k]);
+      lo[k] = frac < near_lo ? -1 : 0;
+      hi[k] = frac > near_hi ? 1 : 0;
+      any = any || lo[k] != 0 || hi[k] != 0;
     }
-    IdTable table(nU);
-    for (size_t i = 0; i < nU; ++i) {
-      if (i + kPrefetch < nU) table.prefetch(hash[i + kPrefetch]);
-      const Index v = unique[i];
-      const Index id = table.find_or_insert(hash[i], static_cast<Index>(cells.size()),
-                                            [&](Index c) { return cells[c].key == key[i]; });
-      if (id == static_cast<Index>(cells.size())) {
-        cells.push_back({key[i], v});
-      } else {
-        next[v] = cells[id].head;
-        cells[id].head = v;
-      }
-    }
-    auto close = [&](Index a, Index b) {
-      return (mesh.V.row(a) - mesh.V.row(b)).squaredNorm() <= tol2;
-    };
-    for (const CellEntry& cell : cells)
-      for (Index a = cell.head; a >= 0; a = next[a])
-        for (Index b = next[a]; b >= 0; b = next[b])
-          if (close(a, b)) unite_sets(parent, a, b);
-    // Neighbour cells each point must look into, then the look-ups (prefetched).
-    struct Query {
-      Cell key;
-      std::uint64_t hash;
-      Index v;
-    };
-    std::vector<Query> queries;
-    for (size_t i = 0; i < nU; ++i) {
-      const double* p = &mesh.V(unique[i], 0);
-      int lo[3], hi[3];
-      bool any = false;
-      for (int k = 0; k < 3; ++k) {
-        const double frac = p[k] * inv_cell - static_cast<double>(key[i][k]);
-        lo[k] = frac < near_lo ? -1 : 0;
-        hi[k] = frac > near_hi ? 1 : 0;
-        any = any || lo[k] != 0 || hi[k] != 0;
-      }
-      if (!any) continue;
-      for (int dx = lo[0]; dx <= hi[0]; ++dx)
-        for (int dy = lo[1]; dy <= hi[1]; ++dy)
-          for (int dz = lo[2]; dz <= hi[2]; ++dz) {
-            if (dx == 0 && dy == 0 && dz == 0) continue;
-            const Cell other = {key[i][0] + dx, key[i][1] + dy, key[i][2] + dz};
-            queries.push_back({other, hash_cell(other), unique[i]});
-          }
-    }
-    for (size_t i = 0; i < queries.size(); ++i) {
-      if (i + kPrefetch < queries.size()) table.prefetch(queries[i + kPrefetch].hash);
-      const Query& q = queries[i];
-      const Index c = table.find(q.hash, [&](Index j) { return cells[j].key == q.key; });
-      if (c < 0) continue;
-      for (Index b = cells[c].head; b >= 0; b = next[b])
-        if (close(q.v, b)) unite_sets(parent, q.v, b);
-    }
+    if (!any) continue;
+    for (int dx = lo[0]; dx <= hi[0]; ++dx)
+      for (int dy = lo[1]; dy <= hi[1]; ++dy)
+        for (int dz = lo[2]; dz <= hi[2]; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const Cell other = {key[0] + dx, key[1] + dy, key[2] + dz};
+          queries.push_back({other, hash_cell(other), unique[i]});
+        }
   }
+  return queries;
+}
 
-  // Representatives (lowest index of each class) keep their input order.
+// Pass 2 of the weld: joins (in `parent`) the distinct positions `unique` within
+// `tolerance` of each other. Hash grid of cell = kCell × tolerance: pairs inside a cell
+// are all tested; a point looks into a neighbouring cell only when it lies within the
+// tolerance of the face, edge or corner they share (rarely, cells being large), which
+// keeps the number of table look-ups near one per position.
+void unite_within_tolerance(const TriangleMesh& mesh, const std::vector<Index>& unique,
+                            double tolerance, std::vector<Index>& parent) {
+  const double inv_cell = 1.0 / (kCell * tolerance);
+  const double tol2 = tolerance * tolerance;
+  // Margins in cell units, widened a little against rounding; extra look-ups are safe.
+  const double near_lo = 1.0 / kCell + 1e-6;
+  CellGrid grid(unique.size());
+  bucket_positions(mesh, unique, inv_cell, grid);
+  auto close = [&](Index a, Index b) {
+    return (mesh.V.row(a) - mesh.V.row(b)).squaredNorm() <= tol2;
+  };
+  for (const CellGrid::Entry& cell : grid.cells)
+    for (Index a = cell.head; a >= 0; a = grid.next[a])
+      for (Index b = grid.next[a]; b >= 0; b = grid.next[b])
+        if (close(a, b)) unite_sets(parent, a, b);
+  // Neighbour cells each point must look into, then the look-ups (prefetched).
+  const std::vector<CellQuery> queries =
+      neighbour_cell_queries(mesh, unique, grid, inv_cell, near_lo);
+  for (size_t i = 0; i < queries.size(); ++i) {
+    if (i + kPrefetch < queries.size()) grid.table.prefetch(queries[i + kPrefetch].hash);
+    const CellQuery& q = queries[i];
+    const Index c = grid.table.find(q.hash, [&](Index j) { return grid.cells[j].key == q.key; });
+    if (c < 0) continue;
+    for (Index b = grid.cells[c].head; b >= 0; b = grid.next[b])
+      if (close(q.v, b)) unite_sets(parent, q.v, b);
+  }
+}
+
+// The welded mesh: representatives (lowest index of each class) keep their input order
+// (the compaction of the triangles' corners mapped to their representatives), every
+// used vertex maps to its representative's new index.
+WeldResult compact_representatives(const TriangleMesh& mesh, const std::vector<Index>& used_old2new,
+                                   std::vector<Index>& parent) {
+  const Index nV = mesh.num_vertices();
+  const Index nF = mesh.num_triangles();
+  const VertexCompaction reps =
+      compact_vertices(nV, nF, 3, [&](Index f, int c) { return find_root(parent, mesh.F(f, c)); });
   WeldResult r;
   r.old2new.assign(static_cast<size_t>(nV), -1);
-  Index n_new = 0;
   for (Index v = 0; v < nV; ++v) {
-    if (!used[v]) continue;
+    if (used_old2new[v] < 0) continue;
     const Index root = find_root(parent, v);
-    if (root == v) {
-      r.old2new[v] = n_new++;
-    } else {
-      r.old2new[v] = r.old2new[root];  // root < v: already numbered
-      ++r.merged;
-    }
+    r.old2new[v] = reps.old2new[root];
+    if (root != v) ++r.merged;
   }
-  r.mesh.V.resize(n_new, 3);
+  r.mesh.V.resize(reps.kept, 3);
   for (Index v = 0; v < nV; ++v)
-    if (used[v] && parent[v] == v) r.mesh.V.row(r.old2new[v]) = mesh.V.row(v);
+    if (reps.old2new[v] >= 0) r.mesh.V.row(reps.old2new[v]) = mesh.V.row(v);
   r.mesh.F.resize(nF, 3);
   for (Index f = 0; f < nF; ++f)
     for (int c = 0; c < 3; ++c) r.mesh.F(f, c) = r.old2new[mesh.F(f, c)];
   return r;
+}
+
+}  // namespace
+
+WeldResult weld_vertices(const TriangleMesh& mesh, double tolerance) {
+  const VertexCompaction used = compact_vertices(mesh.num_vertices(), mesh.num_triangles(), 3,
+                                                 [&](Index f, int c) { return mesh.F(f, c); });
+  std::vector<Index> parent(static_cast<size_t>(mesh.num_vertices()));
+  const std::vector<Index> unique = collapse_exact_duplicates(mesh, used.old2new, parent);
+  if (tolerance > 0 && std::isfinite(tolerance) && unique.size() > 1)
+    unite_within_tolerance(mesh, unique, tolerance, parent);
+  return compact_representatives(mesh, used.old2new, parent);
 }
 
 }  // namespace octometric::surface

@@ -1,4 +1,4 @@
-# The TetGen bridge (DESIGN.md: "TetGen only in its bridge module"): a quality tetrahedral
+# The TetGen bridge (doc/design.md: TetGen is linked only here): a quality tetrahedral
 # mesh of the prepared surface sized by the metric field. The only module that includes
 # tetgen.h or links libtet.
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)

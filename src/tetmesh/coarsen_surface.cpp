@@ -5,10 +5,10 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
-#include <numbers>
 #include <string>
 #include <utility>
 
+#include "core/compact_vertices.hpp"
 #include "core/error.hpp"
 
 namespace octometric::tetmesh {
@@ -39,8 +39,8 @@ class Collapser {
     }
     locked_.assign(size_t(nv), 0);
     lock_features();
-    cos_turn_ = std::cos(o.max_normal_turn_deg * std::numbers::pi / 180);
-    min_angle_ = o.min_angle_deg * std::numbers::pi / 180;
+    cos_turn_ = std::cos(o.max_normal_turn);
+    min_angle_ = o.min_angle;
   }
 
   Index locked() const { return Index(std::count(locked_.begin(), locked_.end(), 1)); }
@@ -75,27 +75,19 @@ class Collapser {
   }
 
   surface::TriangleMesh result() const {
-    std::vector<Index> old2new(size_t(V_.rows()), -1);
-    Index nv = 0, nf = 0;
+    std::vector<size_t> alive;
     for (size_t f = 0; f < F_.size(); ++f)
-      if (alive_[f]) {
-        ++nf;
-        for (Index v : F_[f])
-          if (old2new[size_t(v)] < 0) old2new[size_t(v)] = 0;
-      }
-    for (auto& id : old2new)
-      if (id == 0) id = nv++;
+      if (alive_[f]) alive.push_back(f);
+    const Index nf = Index(alive.size());
+    const auto [old2new, nv] = compact_vertices(
+        Index(V_.rows()), nf, 3, [&](Index f, int c) { return F_[alive[size_t(f)]][size_t(c)]; });
     surface::TriangleMesh out;
     out.V.resize(nv, 3);
     for (Index v = 0; v < Index(V_.rows()); ++v)
       if (old2new[size_t(v)] >= 0) out.V.row(old2new[size_t(v)]) = V_.row(v);
     out.F.resize(nf, 3);
-    Index k = 0;
-    for (size_t f = 0; f < F_.size(); ++f)
-      if (alive_[f]) {
-        for (int c = 0; c < 3; ++c) out.F(k, c) = old2new[size_t(F_[f][size_t(c)])];
-        ++k;
-      }
+    for (Index k = 0; k < nf; ++k)
+      for (int c = 0; c < 3; ++c) out.F(k, c) = old2new[size_t(F_[alive[size_t(k)]][size_t(c)])];
     return out;
   }
 
@@ -128,7 +120,7 @@ class Collapser {
         e.push_back({std::min(a, b), std::max(a, b), Index(f), 0});
       }
     std::sort(e.begin(), e.end());
-    const double cos_feature = std::cos(o_.feature_angle_deg * std::numbers::pi / 180);
+    const double cos_feature = std::cos(o_.feature_angle);
     for (size_t i = 0; i < e.size();) {
       size_t j = i;
       while (j < e.size() && e[j][0] == e[i][0] && e[j][1] == e[i][1]) ++j;

@@ -9,6 +9,7 @@
 // unless an edge above 4/3 would appear).
 #include <vector>
 
+#include "core/angles.hpp"
 #include "surface/triangle_mesh.hpp"
 
 namespace octometric::tetmesh {
@@ -16,15 +17,15 @@ namespace octometric::tetmesh {
 struct CoarsenOptions {
   double collapse_below = 0.8;       ///< collapse an edge shorter than this × its target
   double longest_after = 4.0 / 3.0;  ///< ... unless an edge longer than this × target appears
-  /// ... or a triangle's normal turns by more than this (degrees): bounds how far the
+  /// ... or a triangle's normal turns by more than this (radians): bounds how far the
   /// coarse surface departs from the input.
-  double max_normal_turn_deg = 25;
-  /// Vertices on an edge whose dihedral angle (between normals) exceeds this stay: sharp
-  /// features and corners are kept.
-  double feature_angle_deg = 40;
-  /// ... or a triangle with a smallest angle below this appears (unless it was already
-  /// below it before the collapse).
-  double min_angle_deg = 15;
+  double max_normal_turn = to_radians(25);
+  /// Vertices on an edge whose dihedral angle (between normals, radians) exceeds this
+  /// stay: sharp features and corners are kept.
+  double feature_angle = to_radians(40);
+  /// ... or a triangle with a smallest angle (radians) below this appears (unless it was
+  /// already below it before the collapse).
+  double min_angle = to_radians(15);
 };
 
 struct CoarsenReport {

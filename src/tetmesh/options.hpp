@@ -2,15 +2,16 @@
 // Options of the TetGen stage (`octometric tet`): TetGen's quality bounds, the calibration
 // of the sizes handed to TetGen, uniform mode and the element budget. Keys `tet.<name>`
 // (dashes for underscores).
+#include "core/angles.hpp"
 #include "core/types.hpp"
 
 namespace octometric::tetmesh {
 
-/// The size calibration, measured (generate_tet_mesh.hpp): TetGen is asked for
-/// circumradius <= kDefaultSizeFactor × size. Medians of edge / size at 0.8: box 1.05,
-/// sphere 1.04, graded box 0.99, torus case 0.85–1.03, water jackets wide 0.93, medium
-/// 0.96, narrow 0.98 (0.75 gives edges about 7% shorter). 2/√6 = 0.82, the regular tet's
-/// R / l, would be the value if every tet were regular and stopped exactly at the bound.
+/// The size calibration (generate_tet_mesh.hpp): TetGen is asked for circumradius <=
+/// kDefaultSizeFactor × size; 0.8 puts the median edge / size near 1 on the test shapes
+/// and the shipped cases (measured: doc/benchmarks.md, "Figures moved from headers").
+/// √6/4 ≈ 0.61, the regular tet's R / l, would be the value if every tet were regular and
+/// stopped exactly at the bound; Delaunay refinement leaves most tets below it.
 inline constexpr double kDefaultSizeFactor = 0.8;
 
 struct Options {
@@ -28,8 +29,8 @@ struct Options {
   /// Coarsen the surface to the wanted sizes first (coarsen_surface.hpp): TetGen keeps
   /// every input vertex, so a surface finer than the field leaves short edges.
   bool coarsen = true;
-  /// How far a coarsening collapse may turn a triangle's normal, degrees.
-  double coarsen_angle_deg = 25;
+  /// How far a coarsening collapse may turn a triangle's normal (radians; 25°).
+  double coarsen_angle = to_radians(25);
   /// ResourceLimit instead of a mesh with more tets than this (estimated from the field
   /// before TetGen runs, and TetGen's Steiner points are capped accordingly).
   Index max_elements = 20'000'000;

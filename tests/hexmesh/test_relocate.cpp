@@ -18,10 +18,7 @@
 #include "hexmesh/overlay_grid.hpp"
 #include "hexmesh/quality.hpp"
 #include "hexmesh/relocate.hpp"
-#include "pipeline/run_metric.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_skeleton.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
 
 using namespace octometric;
@@ -219,10 +216,8 @@ TEST_CASE("hexmesh: relocate — a sphere's pipeline metric draws hexes into the
   po.metric.curvature_angle = 0.15;
   po.metric.cells_across = 13;
   Summary summary;
-  const auto surface = pipeline::run_surface_stage(sphere, po, "test", summary);
-  const auto oct = pipeline::run_octree_stage(surface, po, summary);
-  const auto skel = pipeline::run_skeleton_stage(oct, po, summary);
-  const auto met = pipeline::run_metric_stage(surface, oct, skel, po, summary);
+  const auto run = pipeline::run_pipeline(sphere, "test", pipeline::Stage::metric, po, summary);
+  const auto& met = *run.metric;
   const Index n = 12;
   HexMesh m = overlay_grid(padded_box(bounding_box(sphere.V), n, 1), n);
   const spatial::TriangleBVH bvh(sphere);

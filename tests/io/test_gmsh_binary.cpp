@@ -25,8 +25,7 @@
 #include "core/log.hpp"
 #include "io/medit.hpp"
 #include "metric/field.hpp"
-#include "pipeline/run_export.hpp"
-#include "pipeline/run_metric.hpp"
+#include "pipeline/commands.hpp"
 #include "temp_dir.hpp"
 
 using namespace octometric;

@@ -11,9 +11,10 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/stopwatch.hpp"
 #include "io/medit.hpp"
 #include "octree/tetrahedralise.hpp"
-#include "pipeline/run_export.hpp"
+#include "pipeline/export_field.hpp"
 #include "temp_dir.hpp"
 
 using namespace octometric;
@@ -67,7 +68,9 @@ TEST_CASE("export_field: every format, node values from the field, solid leaves 
   Summary summary;
   pipeline::ExportOptions options;
   const auto out = dir / "out";
+  const Stopwatch whole;
   pipeline::export_field(field, out, options, summary);
+  const double whole_s = whole.seconds();
   for (const char* f : {"field.pos", "field.msh", "field.mesh", "field.sol", "field.b.node",
                         "field.b.ele", "field.b.mtr"})
     CHECK(std::filesystem::exists(out / f));
@@ -118,16 +121,28 @@ TEST_CASE("export_field: every format, node values from the field, solid leaves 
   CHECK(count_of(msh, "$NodeData") == 2);
   CHECK(msh.find("\"size\"") < msh.find("\"metric\""));  // size is view 0
 
+  // Each format's seconds time its own step (not the export so far): the steps do not
+  // overlap, so with the tetrahedralisation and the node values they add up to no more
+  // than the whole call.
+  double steps_s = summary.at("export.tetrahedralise_s").get<double>() +
+                   summary.at("export.interpolate_s").get<double>();
   for (const char* f : {"gmsh-pos", "gmsh-msh", "mmg", "tetgen"}) {
     INFO(f);
     CHECK(summary.at(std::string("export.") + f + ".bytes").get<double>() > 0);
-    CHECK(summary.at(std::string("export.") + f + ".seconds").get<double>() >= 0);
+    steps_s += summary.at(std::string("export.") + f + ".seconds").get<double>();
   }
+  CHECK(steps_s <= whole_s + 1e-6);
   CHECK(summary.at("export.gmsh-pos.bytes").get<std::uintmax_t>() ==
         std::filesystem::file_size(out / "field.pos"));
   CHECK(summary.at("export.mmg.bytes").get<std::uintmax_t>() ==
         std::filesystem::file_size(out / "field.mesh") +
             std::filesystem::file_size(out / "field.sol"));
+  CHECK(summary.at("export.gmsh-msh.bytes").get<std::uintmax_t>() ==
+        std::filesystem::file_size(out / "field.msh"));
+  CHECK(summary.at("export.tetgen.bytes").get<std::uintmax_t>() ==
+        std::filesystem::file_size(out / "field.b.node") +
+            std::filesystem::file_size(out / "field.b.ele") +
+            std::filesystem::file_size(out / "field.b.mtr"));
   CHECK(summary.at("export.tets").get<size_t>() == mesh.tets.size());
   CHECK(summary.at("export.nodes").get<size_t>() == mesh.vertices.size());
 

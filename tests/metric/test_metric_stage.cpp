@@ -1,4 +1,4 @@
-// The metric stage on shapes with known answers (DESIGN.md, "Truth to test against"),
+// The metric stage on shapes with known answers (doc/design.md, "Truths the tests check"),
 // its invariants (SPD everywhere, nᵀMn = h_τ⁻², the gradation bound on every face
 // pair, no swelling in log-Euclidean diffusion, thread independence) and the field
 // file round trip.
@@ -15,7 +15,7 @@
 #include "core/error.hpp"
 #include "metric/build_metric.hpp"
 #include "metric/field.hpp"
-#include "pipeline/run_metric.hpp"
+#include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
 #include "temp_dir.hpp"
 
@@ -33,8 +33,7 @@ struct MetricRun {
 MetricRun run_metric(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& options) {
   MetricRun r;
   r.run = testing::run_skeleton(mesh, options);
-  const metric::SurfaceGeometry g{*r.run->octree.bvh, r.run->surface.split.mesh,
-                                  r.run->surface.curvature};
+  const metric::SurfaceGeometry g{*r.run->bvh, r.run->surface.split.mesh, r.run->surface.curvature};
   r.metrics =
       metric::build_metric(r.run->tree(), g, r.run->skel().thickness, options.metric, r.report);
   return r;
@@ -89,8 +88,7 @@ TEST_CASE("metric: cylinder — θr around, ≥ 5× along the axis, smallest siz
   pipeline::PipelineOptions options;
   const auto r = run_metric(shapes::cylinder(radius, 20 * radius, 96, 200), options);
   const auto& tree = r.run->tree();
-  const metric::SurfaceGeometry g{*r.run->octree.bvh, r.run->surface.split.mesh,
-                                  r.run->surface.curvature};
+  const metric::SurfaceGeometry g{*r.run->bvh, r.run->surface.split.mesh, r.run->surface.curvature};
   const double target = options.metric.curvature_angle * radius;
   double worst = 0, min_ratio = 1e9, worst_axis = 0;
   Index checked = 0;
@@ -120,8 +118,7 @@ TEST_CASE("metric: nᵀ M n = h_τ⁻² at boundary cells before diffusion") {
   pipeline::PipelineOptions options;
   auto run = testing::run_skeleton(shapes::torus(3, 1, 96, 48), options);
   const auto& tree = run->tree();
-  const metric::SurfaceGeometry g{*run->octree.bvh, run->surface.split.mesh,
-                                  run->surface.curvature};
+  const metric::SurfaceGeometry g{*run->bvh, run->surface.split.mesh, run->surface.curvature};
   Index checked = 0;
   for (Index i = 0; i < tree.tree.size(); ++i) {
     if (tree.cell_class[size_t(i)] != octree::CellClass::boundary) continue;

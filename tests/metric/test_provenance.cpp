@@ -32,8 +32,7 @@ Labelled run_labelled(const surface::TriangleMesh& mesh, const pipeline::Pipelin
                       std::unique_ptr<testing::SkeletonRun> reuse = nullptr) {
   Labelled r;
   r.run = reuse ? std::move(reuse) : testing::run_skeleton(mesh, options);
-  const metric::SurfaceGeometry g{*r.run->octree.bvh, r.run->surface.split.mesh,
-                                  r.run->surface.curvature};
+  const metric::SurfaceGeometry g{*r.run->bvh, r.run->surface.split.mesh, r.run->surface.curvature};
   r.metrics = metric::build_metric(r.run->tree(), g, r.run->skel().thickness, options.metric,
                                    r.report, nullptr, sources, &r.provenance);
   return r;

@@ -14,11 +14,7 @@
 #include "core/log.hpp"
 #include "core/stopwatch.hpp"
 #include "io/read_surface.hpp"
-#include "pipeline/run_hex.hpp"
-#include "pipeline/run_metric.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_skeleton.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 
 using namespace octometric;
 
@@ -50,12 +46,8 @@ TEST_CASE("every shared model's 16^3 overlay grid relocates without inverting in
     Summary summary;
     const Stopwatch watch;
     const auto mesh = io::read_surface(kModels / name);
-    const auto surface = pipeline::run_surface_stage(mesh, options, name, summary);
-    const auto octree = pipeline::run_octree_stage(surface, options, summary);
-    const auto skeleton = pipeline::run_skeleton_stage(octree, options, summary);
-    const auto metric = pipeline::run_metric_stage(surface, octree, skeleton, options, summary);
-    const auto hex = pipeline::run_hex_stage(
-        metric.field, *octree.bvh, bounding_box(surface.surface.mesh.V), options, summary);
+    const auto run = pipeline::run_pipeline(mesh, name, pipeline::Stage::hex, options, summary);
+    const auto& hex = *run.hex;
     CHECK(hex.after.hexes > 0);
     CHECK(hex.after.inverted == 0);
     WARN(name << ": inside " << hex.before.hexes << " -> " << hex.after.hexes

@@ -13,8 +13,7 @@
 #include "core/log.hpp"
 #include "io/read_surface.hpp"
 #include "metric/build_metric.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_skeleton.hpp"
+#include "pipeline/driver.hpp"
 
 using namespace octometric;
 
@@ -37,8 +36,9 @@ TEST_CASE("every shared model builds its stored octree and skeleton") {
     pipeline::PipelineOptions options;
     Summary summary;
     const auto mesh = io::read_surface(std::filesystem::path(OCTOMETRIC_MODELS_DIR) / name);
-    const auto surface = pipeline::run_surface_stage(mesh, options, name, summary);
-    const auto stage = pipeline::run_octree_stage(surface, options, summary);
+    auto run = pipeline::run_pipeline(mesh, name, pipeline::Stage::octree, options, summary);
+    const auto& surface = *run.surface;
+    const auto& stage = *run.octree;
     const auto got = summary.json()["octree"];
     CHECK(stage.octree.tree.is_valid());
     CHECK(stage.octree.tree.is_balanced(octree::Connectivity::face));
@@ -54,7 +54,8 @@ TEST_CASE("every shared model builds its stored octree and skeleton") {
       CHECK(near(got["levels"][l], lv[l], tol_levels));
     }
 
-    const auto skel = pipeline::run_skeleton_stage(stage, options, summary);
+    pipeline::continue_pipeline(run, pipeline::Stage::skeleton, options, summary);
+    const auto& skel = *run.skeleton;
     const auto& sj = summary.json();
     for (const auto& [key, where] :
          {std::pair{"skeleton_cells", "cells"}, std::pair{"skeleton_kept", "kept"}}) {
@@ -75,7 +76,7 @@ TEST_CASE("every shared model builds its stored octree and skeleton") {
     }
 
     // The metric: SPD on every leaf, with either diffusion scheme.
-    const metric::SurfaceGeometry geometry{*stage.bvh, surface.split.mesh, surface.curvature};
+    const metric::SurfaceGeometry geometry{*run.bvh, surface.split.mesh, surface.curvature};
     for (auto d : {metric::Diffusion::log_euclidean, metric::Diffusion::euclidean}) {
       options.metric.diffusion = d;
       metric::MetricReport report;

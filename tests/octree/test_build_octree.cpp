@@ -67,7 +67,7 @@ void check_separated(const octree::Octree& t, const octree::OctreeReport& report
   Index coarse_failing = 0, fine_failing = 0;
   for (Index i = 0; i < t.tree.size(); ++i) {
     if (t.cell_class[size_t(i)] != CellClass::boundary) continue;
-    if (octree::passes_separation(t.tree, t.cell_class, i, scratch)) continue;
+    if (octree::leaf_passes_separation(t.tree, t.cell_class, i, scratch)) continue;
     if (t.tree.leaf(i).level < t.finest_level)
       ++coarse_failing;
     else
@@ -384,7 +384,7 @@ TEST_CASE("separation test on a resolved slab", "[octree]") {
     const Vec3 c = oct.frame.cell_centre(oct.tree.leaf(i));
     if (c.x() < 0.2 || c.x() > 0.8 || c.y() < 0.2 || c.y() > 0.8) continue;
     ++checked;
-    if (!octree::passes_separation(oct.tree, oct.cell_class, i, scratch)) ++failed;
+    if (!octree::leaf_passes_separation(oct.tree, oct.cell_class, i, scratch)) ++failed;
   }
   CAPTURE(checked, failed, b.report.separation_unresolved);
   CHECK(checked > 0);

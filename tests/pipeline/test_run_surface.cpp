@@ -11,7 +11,7 @@
 #include <tuple>
 
 #include "core/log.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
 
 using namespace octometric;
@@ -74,10 +74,13 @@ TEST_CASE("surface stage figures do not depend on triangle order or thread count
   pipeline::PipelineOptions options;
   Summary a, b, c;
   omp_set_num_threads(1);
-  const auto sa = pipeline::run_surface_stage(in_order, options, "a", a);
+  const auto sa = pipeline::run_surface_stage(in_order, options, "a");
   omp_set_num_threads(2);
-  const auto sb = pipeline::run_surface_stage(in_order, options, "b", b);
-  const auto sc = pipeline::run_surface_stage(shuffled, options, "c", c);
+  const auto sb = pipeline::run_surface_stage(in_order, options, "b");
+  const auto sc = pipeline::run_surface_stage(shuffled, options, "c");
+  sa.record(a);
+  sb.record(b);
+  sc.record(c);
 
   CHECK(a.at("surface.components") == 2);
   CHECK(a.at("surface.patches") == 7);  // torus + 6 box faces

@@ -128,8 +128,7 @@ TEST_CASE("quadros: curvature sources of a sphere are 2 r sin(θ/2)") {
   const double radius = 2.0;
   pipeline::PipelineOptions options;
   Summary summary;
-  const auto stage =
-      pipeline::run_surface_stage(shapes::icosphere(radius, 4), options, "sphere", summary);
+  const auto stage = pipeline::run_surface_stage(shapes::icosphere(radius, 4), options, "sphere");
   QuadrosOptions q;
   const SizeBounds bounds{1e-3, 10};
   const auto sources = curvature_sources(stage.split.mesh, stage.curvature, q, bounds);
@@ -150,7 +149,7 @@ TEST_CASE("quadros: curve sources of a box — L/2 at the quarter points of its 
   pipeline::PipelineOptions options;
   const auto mesh = shapes::box(Vec3(0, 0, 0), Vec3(4, 2, 1), 6);
   Summary summary;
-  const auto stage = pipeline::run_surface_stage(mesh, options, "box", summary);
+  const auto stage = pipeline::run_surface_stage(mesh, options, "box");
   QuadrosOptions q;
   const SizeBounds bounds{1e-3, 10};
   Index curves = 0;
@@ -181,7 +180,7 @@ TEST_CASE("quadros: curve sources of a box — L/2 at the quarter points of its 
 
   // Independent of vertex numbering, triangle order and corner rotation.
   Summary s2;
-  const auto other = pipeline::run_surface_stage(scrambled(mesh, 9), options, "box2", s2);
+  const auto other = pipeline::run_surface_stage(scrambled(mesh, 9), options, "box2");
   REQUIRE(other.surface.mesh.num_triangles() == stage.surface.mesh.num_triangles());
   const auto again = curve_sources(other.surface.mesh, other.surface.features, q, bounds);
   REQUIRE(again.size() == sources.size());
@@ -253,14 +252,17 @@ TEST_CASE("quadros: timing of each step on the water-jacket cases", "[.][bench]"
     const auto dir = cases / name;
     pipeline::PipelineOptions options;
     options.octree.h_min = ini_value(dir / "case.ini", "octree", "h-min");
-    options.surface.feature_angle_deg = ini_value(dir / "case.ini", "surface", "feature-angle");
-    if (options.surface.feature_angle_deg == 0) options.surface.feature_angle_deg = 40;
+    options.surface.feature_angle =
+        to_radians(ini_value(dir / "case.ini", "surface", "feature-angle"));
+    if (options.surface.feature_angle == 0) options.surface.feature_angle = to_radians(40);
     Stopwatch watch;
     testing::SkeletonRun run;
-    run.surface = pipeline::run_surface_stage(io::read_surface(dir / "input.stl"), options, name,
-                                              run.summary);
-    run.octree = pipeline::run_octree_stage(run.surface, options, run.summary);
-    run.skeleton = pipeline::run_skeleton_stage(run.octree, options, run.summary);
+    auto stages = pipeline::run_pipeline(io::read_surface(dir / "input.stl"), name,
+                                         pipeline::Stage::skeleton, options, run.summary);
+    run.surface = std::move(*stages.surface);
+    run.octree = std::move(*stages.octree);
+    run.skeleton = std::move(*stages.skeleton);
+    run.bvh = std::make_unique<spatial::TriangleBVH>(run.surface.surface.mesh);
     const double stages_s = watch.seconds();
     QuadrosOptions q;
     q.skeleton_sources = q.curvature_sources = q.curve_sources = true;

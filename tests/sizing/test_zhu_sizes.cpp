@@ -18,8 +18,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/stopwatch.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
 #include "sizing/lattice.hpp"
 #include "sizing/zhu_sizes.hpp"
@@ -35,10 +34,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Run {
   pipeline::SurfaceStage surface;
   pipeline::OctreeStage octree;
+  std::unique_ptr<spatial::TriangleBVH> bvh;
   Summary summary;
   ZhuInputs inputs(double h_max) const {
     return {surface.split.mesh, surface.surface.patches.tri2patch, surface.curvature, h_max,
-            octree.bvh.get()};
+            bvh.get()};
   }
 };
 
@@ -46,8 +46,12 @@ std::unique_ptr<Run> run_stages(const surface::TriangleMesh& mesh,
                                 const pipeline::PipelineOptions& options, bool with_octree) {
   set_log_quiet(true);
   auto r = std::make_unique<Run>();
-  r->surface = pipeline::run_surface_stage(mesh, options, "test", r->summary);
-  if (with_octree) r->octree = pipeline::run_octree_stage(r->surface, options, r->summary);
+  auto run = pipeline::run_pipeline(
+      mesh, "test", with_octree ? pipeline::Stage::octree : pipeline::Stage::surface, options,
+      r->summary);
+  r->surface = std::move(*run.surface);
+  if (with_octree) r->octree = std::move(*run.octree);
+  r->bvh = std::make_unique<spatial::TriangleBVH>(r->surface.surface.mesh);  // over the moved mesh
   return r;
 }
 
@@ -454,13 +458,16 @@ TEST_CASE("zhu sizes: timings on cases/wj-narrow", "[.][zhu-bench]") {
   set_log_quiet(true);
   Run run;
   Stopwatch watch;
-  run.surface = pipeline::read_and_run_surface(input, options, run.summary);
-  run.octree = pipeline::run_octree_stage(run.surface, options, run.summary);
+  auto stages = pipeline::run_pipeline(input, pipeline::Stage::octree, options, run.summary);
+  run.surface = std::move(*stages.surface);
+  run.octree = std::move(*stages.octree);
+  run.bvh =
+      std::make_unique<spatial::TriangleBVH>(run.surface.surface.mesh);  // over the moved mesh
   const double stages_s = watch.seconds();
   const Lattice lattice = make_lattice(run.octree.octree);
   const auto inputs = run.inputs(run.octree.octree.h_max);
   const auto& tree = run.octree.octree;
-  const Box3 box = run.octree.bvh->bounds();
+  const Box3 box = run.bvh->bounds();
   ZhuOptions o;
   o.growth_law = GrowthLaw::linear;  // the expected values below are s + (g − 1) d
   o.fixed = {"patch:0:" + std::to_string(tree.h_min),

@@ -4,9 +4,7 @@
 #include <memory>
 
 #include "core/log.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_skeleton.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 
 namespace octometric::testing {
 
@@ -14,6 +12,7 @@ struct SkeletonRun {
   pipeline::SurfaceStage surface;
   pipeline::OctreeStage octree;
   pipeline::SkeletonStage skeleton;
+  std::unique_ptr<spatial::TriangleBVH> bvh;
   Summary summary;
 
   const octree::Octree& tree() const { return octree.octree; }
@@ -24,9 +23,11 @@ inline std::unique_ptr<SkeletonRun> run_skeleton(const surface::TriangleMesh& me
                                                  const pipeline::PipelineOptions& options) {
   set_log_quiet(true);
   auto r = std::make_unique<SkeletonRun>();
-  r->surface = pipeline::run_surface_stage(mesh, options, "test", r->summary);
-  r->octree = pipeline::run_octree_stage(r->surface, options, r->summary);
-  r->skeleton = pipeline::run_skeleton_stage(r->octree, options, r->summary);
+  auto run = pipeline::run_pipeline(mesh, "test", pipeline::Stage::skeleton, options, r->summary);
+  r->surface = std::move(*run.surface);
+  r->octree = std::move(*run.octree);
+  r->skeleton = std::move(*run.skeleton);
+  r->bvh = std::make_unique<spatial::TriangleBVH>(r->surface.surface.mesh);  // over the moved mesh
   return r;
 }
 

@@ -1,5 +1,5 @@
-// The skeleton and thickness on shapes with known medial surfaces (DESIGN.md, "Truth to
-// test against"): slab, sphere, box, 30° wedge.
+// The skeleton and thickness on shapes with known medial surfaces (doc/design.md, "Truths
+// the tests check"): slab, sphere, box, 30° wedge.
 #include <omp.h>
 
 #include <algorithm>

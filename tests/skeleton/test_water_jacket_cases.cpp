@@ -10,8 +10,7 @@
 
 #include "core/log.hpp"
 #include "io/read_surface.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_skeleton.hpp"
+#include "pipeline/driver.hpp"
 
 using namespace octometric;
 
@@ -52,12 +51,11 @@ TEST_CASE("water-jacket cases: interior cells and τ = the channel width at ever
     pipeline::PipelineOptions options;
     options.octree.h_min = octree_h_min(dir / "case.ini");
     Summary summary;
-    const auto surface =
-        pipeline::run_surface_stage(io::read_surface(dir / "input.stl"), options, name, summary);
-    CHECK(surface.surface.topology.component.at(0).genus == truth.at("genus").get<int>());
-    const auto stage = pipeline::run_octree_stage(surface, options, summary);
-    const auto skeleton = pipeline::run_skeleton_stage(stage, options, summary);
-    const auto& t = stage.octree;
+    const auto run = pipeline::run_pipeline(io::read_surface(dir / "input.stl"), name,
+                                            pipeline::Stage::skeleton, options, summary);
+    CHECK(run.surface->surface.topology.component.at(0).genus == truth.at("genus").get<int>());
+    const auto& skeleton = *run.skeleton;
+    const auto& t = run.octree->octree;
     for (const auto& probe : truth.at("probes")) {
       const auto p = probe.at("point");
       std::uint32_t x, y, z;

@@ -4,6 +4,7 @@
 #include <set>
 #include <vector>
 
+#include "core/angles.hpp"
 #include "shapes/shapes.hpp"
 #include "surface/features.hpp"
 #include "surface/topology.hpp"
@@ -48,7 +49,7 @@ void check_split(const TriangleMesh& m, const surface::Patches& p, const surface
 TEST_CASE("features: a box has 12 feature curves and 6 patches", "[features]") {
   for (int n : {1, 2, 5}) {
     const TriangleMesh box = shapes::box(Vec3(0, 0, 0), Vec3(1, 2, 3), n);
-    const surface::FeatureEdges fe = surface::find_feature_edges(box, 40);
+    const surface::FeatureEdges fe = surface::find_feature_edges(box, to_radians(40));
     CHECK(fe.edges.rows() == 12 * n);
     REQUIRE(fe.angle_deg.size() == size_t(fe.edges.rows()));
     for (double a : fe.angle_deg) CHECK(a == Approx(90));
@@ -67,13 +68,13 @@ TEST_CASE("features: a box has 12 feature curves and 6 patches", "[features]") {
     CHECK(s.mesh.num_vertices() == 6 * (n + 1) * (n + 1));
     check_split(box, p, s);
     // Above 90 degrees nothing is sharp.
-    CHECK(surface::find_feature_edges(box, 100).edges.rows() == 0);
+    CHECK(surface::find_feature_edges(box, to_radians(100)).edges.rows() == 0);
   }
 }
 
 TEST_CASE("features: a smooth sphere has none", "[features]") {
   const TriangleMesh s = shapes::icosphere(1, 3);
-  const surface::FeatureEdges fe = surface::find_feature_edges(s, 40);
+  const surface::FeatureEdges fe = surface::find_feature_edges(s, to_radians(40));
   CHECK(fe.edges.rows() == 0);
   CHECK(surface::count_feature_curves(s, fe) == 0);
   const surface::Patches p = surface::segment_patches(s, fe);
@@ -85,19 +86,19 @@ TEST_CASE("features: a smooth sphere has none", "[features]") {
     TriangleMesh m = s;
     for (Index f = 0; f < m.num_triangles(); f += 3) std::swap(m.F(f, 1), m.F(f, 2));
     REQUIRE(surface::analyze_topology(m).inconsistent_edges > 0);
-    CHECK(surface::find_feature_edges(m, 40).edges.rows() == 0);
+    CHECK(surface::find_feature_edges(m, to_radians(40)).edges.rows() == 0);
   }
 }
 
 TEST_CASE("features: cylinder rims are two closed curves, a wedge has 9", "[features]") {
   const TriangleMesh c = shapes::cylinder(1, 3, 32, 4);
-  const surface::FeatureEdges fc = surface::find_feature_edges(c, 40);
+  const surface::FeatureEdges fc = surface::find_feature_edges(c, to_radians(40));
   CHECK(fc.edges.rows() == 2 * 32);
   CHECK(surface::count_feature_curves(c, fc) == 2);
   CHECK(surface::segment_patches(c, fc).count == 3);
 
   const TriangleMesh w = shapes::wedge(30, 2, 1, 3);
-  const surface::FeatureEdges fw = surface::find_feature_edges(w, 40);
+  const surface::FeatureEdges fw = surface::find_feature_edges(w, to_radians(40));
   CHECK(fw.edges.rows() == 9 * 3);
   CHECK(surface::count_feature_curves(w, fw) == 9);
   const surface::Patches pw = surface::segment_patches(w, fw);
@@ -112,7 +113,7 @@ TEST_CASE("features: open and non-manifold edges are always features", "[feature
     m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
     m.F.resize(1, 3);
     m.F << 0, 1, 2;
-    const surface::FeatureEdges fe = surface::find_feature_edges(m, 180);
+    const surface::FeatureEdges fe = surface::find_feature_edges(m, to_radians(180));
     CHECK(fe.edges.rows() == 3);
     for (double a : fe.angle_deg) CHECK(a == 180);
     CHECK(surface::count_feature_curves(m, fe) == 1);
@@ -123,7 +124,7 @@ TEST_CASE("features: open and non-manifold edges are always features", "[feature
     m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1;
     m.F.resize(3, 3);
     m.F << 0, 1, 2, 1, 0, 3, 0, 1, 4;
-    const surface::FeatureEdges fe = surface::find_feature_edges(m, 180);
+    const surface::FeatureEdges fe = surface::find_feature_edges(m, to_radians(180));
     CHECK(fe.edges.rows() == 7);
     const surface::Patches p = surface::segment_patches(m, fe);
     CHECK(p.count == 3);
@@ -136,7 +137,7 @@ TEST_CASE("features: open and non-manifold edges are always features", "[feature
 
 TEST_CASE("features: segment_patches accepts unsorted, reversed feature lists", "[features]") {
   const TriangleMesh box = shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1), 3);
-  surface::FeatureEdges fe = surface::find_feature_edges(box, 40);
+  surface::FeatureEdges fe = surface::find_feature_edges(box, to_radians(40));
   const surface::Patches ref = surface::segment_patches(box, fe);
   std::vector<Index> perm(static_cast<size_t>(fe.edges.rows()));
   for (size_t i = 0; i < perm.size(); ++i) perm[i] = Index(i);

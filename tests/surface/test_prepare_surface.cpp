@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/angles.hpp"
 #include "core/error.hpp"
 #include "shapes/shapes.hpp"
 #include "surface/clean.hpp"
@@ -150,7 +151,7 @@ TEST_CASE("prepare_surface: bad input and bad options", "[prepare]") {
   }
   SECTION("options are validated") {
     surface::Options o;
-    o.feature_angle_deg = 200;
+    o.feature_angle = to_radians(200);
     CHECK_THROWS_AS(surface::prepare_surface(shapes::icosphere(1, 1), o, "a.stl"), BadOption);
   }
 }
@@ -170,7 +171,7 @@ TEST_CASE("prepare_surface: 1M-triangle torus soup timing", "[.perf]") {
   const double t2 = now();
   const surface::TopologyReport topo = surface::analyze_topology(w.mesh);
   const double t3 = now();
-  const surface::FeatureEdges fe = surface::find_feature_edges(w.mesh, 40);
+  const surface::FeatureEdges fe = surface::find_feature_edges(w.mesh, to_radians(40));
   const surface::Patches p = surface::segment_patches(w.mesh, fe);
   const double t4 = now();
   const surface::PreparedSurface all = surface::prepare_surface(in, {}, "torus");

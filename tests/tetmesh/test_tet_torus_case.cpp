@@ -6,9 +6,8 @@
 #include <filesystem>
 
 #include "metric/field.hpp"
-#include "pipeline/run_metric.hpp"
-#include "pipeline/run_surface.hpp"
-#include "pipeline/run_tet.hpp"
+#include "pipeline/commands.hpp"
+#include "pipeline/driver.hpp"
 #include "temp_dir.hpp"
 
 using namespace octometric;
@@ -28,7 +27,8 @@ struct TorusCase {
     field =
         std::make_unique<metric::MetricField>(metric::MetricField::load(t / "run" / "field.omf"));
     Summary s;
-    surface = pipeline::read_and_run_surface(input, options, s);
+    surface =
+        std::move(*pipeline::run_pipeline(input, pipeline::Stage::surface, options, s).surface);
   }
 };
 
@@ -50,7 +50,8 @@ TEST_CASE("tet stage on the torus case's graded field: the acceptance figures") 
   const TorusCase& c = torus_case();
   Summary summary;
   const pipeline::TetStage stage =
-      pipeline::run_tet_stage(c.surface.surface.mesh, *c.field, c.options, summary);
+      pipeline::run_tet_stage(c.surface.surface.mesh, *c.field, c.options);
+  stage.record(summary);
   const auto& s = stage.stats;
   WARN("torus adapted: " << s.tets << " tets; edge ratio median " << s.edge_ratio.median
                          << ", in [0.5, 2] " << s.ratio_within_half_double << "; min dihedral "
@@ -74,8 +75,8 @@ TEST_CASE("tet stage on the torus case's graded field: the acceptance figures") 
     pipeline::PipelineOptions uniform = c.options;
     uniform.tet.uniform = true;
     Summary us;
-    const pipeline::TetStage u =
-        pipeline::run_tet_stage(c.surface.surface.mesh, *c.field, uniform, us);
+    const pipeline::TetStage u = pipeline::run_tet_stage(c.surface.surface.mesh, *c.field, uniform);
+    u.record(us);
     WARN("torus uniform at " << u.uniform_size << ": " << u.stats.tets << " tets, median ratio "
                              << u.stats.edge_ratio.median);
     CHECK(u.stats.non_positive == 0);

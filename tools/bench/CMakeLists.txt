@@ -10,14 +10,12 @@ add_executable(bench_metric bench_metric.cpp)
 target_link_libraries(bench_metric PRIVATE octometric::octometric ${VTK_LIBRARIES}
                                            octometric_warnings)
 # Overlay hex relocation; reads the cases' case.ini through the tool's own parser.
-add_executable(bench_hex bench_hex.cpp ${PROJECT_SOURCE_DIR}/apps/octometric/command_line.cpp)
-target_include_directories(bench_hex PRIVATE ${PROJECT_SOURCE_DIR}/apps/octometric)
+add_executable(bench_hex bench_hex.cpp)
 target_compile_definitions(bench_hex PRIVATE OCTOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_hex PRIVATE octometric::octometric Boost::program_options
+target_link_libraries(bench_hex PRIVATE octometric_cli
                                         octometric_warnings)
 # Size sources and exports; reads the cases' case.ini through the tool's own parser.
-add_executable(bench_sizing bench_sizing.cpp ${PROJECT_SOURCE_DIR}/apps/octometric/command_line.cpp)
-target_include_directories(bench_sizing PRIVATE ${PROJECT_SOURCE_DIR}/apps/octometric)
+add_executable(bench_sizing bench_sizing.cpp)
 target_compile_definitions(bench_sizing PRIVATE OCTOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(bench_sizing PRIVATE octometric::octometric Boost::program_options
+target_link_libraries(bench_sizing PRIVATE octometric_cli
                                            octometric_warnings)

@@ -38,10 +38,7 @@
 #include "hexmesh/overlay_grid.hpp"
 #include "hexmesh/relocate.hpp"
 #include "in_child.hpp"
-#include "pipeline/run_metric.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_skeleton.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 #include "surface/read_stl.hpp"
 
 using namespace octometric;
@@ -116,17 +113,20 @@ json build_metric(const std::filesystem::path& input, const pipeline::PipelineOp
   json r;
   Summary summary;
   Stopwatch total, w;
-  const auto surface = pipeline::read_and_run_surface(input, options, summary);
+  auto stages = pipeline::run_pipeline(input, pipeline::Stage::surface, options, summary);
+  const auto& surface = *stages.surface;
   r["surface_s"] = w.seconds();
   w.restart();
-  const auto oct = pipeline::run_octree_stage(surface, options, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::octree, options, summary);
+  const auto& oct = *stages.octree;
   r["octree_s"] = w.seconds();
   r["leaves"] = oct.octree.tree.size();
   w.restart();
-  const auto skel = pipeline::run_skeleton_stage(oct, options, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::skeleton, options, summary);
   r["skeleton_s"] = w.seconds();
   w.restart();
-  const auto met = pipeline::run_metric_stage(surface, oct, skel, options, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::metric, options, summary);
+  const auto& met = *stages.metric;
   r["metric_s"] = w.seconds();
   r["pipeline_s"] = total.seconds();
   r["threads"] = omp_get_max_threads();

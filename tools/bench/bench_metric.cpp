@@ -27,7 +27,6 @@
 #include <vtkStaticCellLocator.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
-#include <numbers>
 
 #include <algorithm>
 #include <array>
@@ -40,15 +39,14 @@
 #include <string>
 #include <vector>
 
+#include "core/angles.hpp"
 #include "core/log.hpp"
 #include "core/memory.hpp"
 #include "core/stopwatch.hpp"
 #include "in_child.hpp"
 #include "metric/build_metric.hpp"
 #include "metric/field.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_skeleton.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
 
 using namespace octometric;
@@ -191,22 +189,25 @@ json run(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& opt
   const int max_threads = omp_get_max_threads();
   Summary summary;
   Stopwatch w;
-  const auto surface = pipeline::run_surface_stage(mesh, options, "bench", summary);
+  auto stages = pipeline::run_pipeline(mesh, "bench", pipeline::Stage::surface, options, summary);
+  const auto& surface = *stages.surface;
   r["surface_s"] = w.seconds();
   w.restart();
-  const auto oct = pipeline::run_octree_stage(surface, options, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::octree, options, summary);
+  const auto& oct = *stages.octree;
   r["octree_s"] = w.seconds();
   const auto& octree = oct.octree;
   r["leaves"] = octree.tree.size();
   std::cerr << "octree: " << octree.tree.size() << " leaves, " << r["octree_s"] << " s\n";
   w.restart();
-  const auto skel = pipeline::run_skeleton_stage(oct, options, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::skeleton, options, summary);
+  const auto& skel = *stages.skeleton;
   r["skeleton_s"] = w.seconds();
   std::cerr << "skeleton: " << r["skeleton_s"] << " s\n";
   r["rss_before_metric"] = rss();
 
   // 1. Metric phases.
-  const metric::SurfaceGeometry geometry{*oct.bvh, surface.split.mesh, surface.curvature};
+  const metric::SurfaceGeometry geometry{*stages.bvh, surface.split.mesh, surface.curvature};
   json phases;
   std::vector<metric::Metric> log_metrics;
   for (const auto scheme : {metric::Diffusion::euclidean, metric::Diffusion::log_euclidean}) {
@@ -388,13 +389,16 @@ json run(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& opt
 // apply_gradation(·, 0.3) alone on the torus tree at curvature angle `deg`.
 json gradation_only(const surface::TriangleMesh& mesh, double deg) {
   pipeline::PipelineOptions options;
-  options.octree.curvature_angle = deg * std::numbers::pi / 180;
+  options.octree.curvature_angle = to_radians(deg);
   options.octree.h_min = 0.002;
   Summary summary;
-  const auto surface = pipeline::run_surface_stage(mesh, options, "bench", summary);
-  const auto oct = pipeline::run_octree_stage(surface, options, summary);
-  const auto skel = pipeline::run_skeleton_stage(oct, options, summary);
-  const metric::SurfaceGeometry geometry{*oct.bvh, surface.split.mesh, surface.curvature};
+  auto stages = pipeline::run_pipeline(mesh, "bench", pipeline::Stage::surface, options, summary);
+  const auto& surface = *stages.surface;
+  pipeline::continue_pipeline(stages, pipeline::Stage::octree, options, summary);
+  const auto& oct = *stages.octree;
+  pipeline::continue_pipeline(stages, pipeline::Stage::skeleton, options, summary);
+  const auto& skel = *stages.skeleton;
+  const metric::SurfaceGeometry geometry{*stages.bvh, surface.split.mesh, surface.curvature};
   metric::Options mo = options.metric;
   mo.diffusion = metric::Diffusion::log_euclidean;
   mo.gradation = 0;
@@ -452,7 +456,7 @@ int main(int argc, char** argv) {
   report["benchmark"] = "metric";
   // bench_octree's torus_1m_fine: a tree of ≥ 5M leaves driven by curvature alone.
   pipeline::PipelineOptions fine;
-  fine.octree.curvature_angle = torus_fine_deg * std::numbers::pi / 180;
+  fine.octree.curvature_angle = to_radians(torus_fine_deg);
   fine.octree.h_min = 0.002;
   report["torus_fine_deg"] = torus_fine_deg;
   const auto torus = shapes::torus(3.0, 1.0, 1000, 500);

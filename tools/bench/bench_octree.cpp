@@ -14,14 +14,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/angles.hpp"
 #include "core/log.hpp"
 #include "core/memory.hpp"
 #include "core/stopwatch.hpp"
 #include "in_child.hpp"
 #include "io/read_surface.hpp"
 #include "octree/build_octree.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
 
 using namespace octometric;
@@ -33,11 +33,12 @@ namespace {
 json build(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& options) {
   Summary summary;
   Stopwatch w;
-  const auto surface = pipeline::run_surface_stage(mesh, options, "bench", summary);
+  auto stages = pipeline::run_pipeline(mesh, "bench", pipeline::Stage::surface, options, summary);
   const double surface_s = w.seconds();
   const double rss_before = current_rss_mb();
   w.restart();
-  const auto oct = pipeline::run_octree_stage(surface, options, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::octree, options, summary);
+  const auto& oct = *stages.octree;
   const double octree_s = w.seconds();
   json r = summary.json()["octree"];
   r["timing"] = summary.json()["timing"];
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
   if (torus_fine_deg > 0) {
     // A large tree driven by curvature alone: θ small, h_min well below θ r.
     pipeline::PipelineOptions fine;
-    fine.octree.curvature_angle = torus_fine_deg * 3.14159265358979323846 / 180;
+    fine.octree.curvature_angle = to_radians(torus_fine_deg);
     fine.octree.h_min = 0.002;
     report["torus_fine_deg"] = torus_fine_deg;
     report["torus_1m_fine"] = in_child([&] { return build(torus, fine); });
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
   if (!case_path.empty()) {
     pipeline::PipelineOptions fine;
     fine.octree.h_min = case_h_min;
-    fine.octree.curvature_angle = case_curvature_deg * 3.14159265358979323846 / 180;
+    fine.octree.curvature_angle = to_radians(case_curvature_deg);
     report["case_curvature_deg"] = case_curvature_deg;
     report["case"] = case_path;
     report["case_fine"] = in_child([&] { return build(io::read_surface(case_path), fine); });

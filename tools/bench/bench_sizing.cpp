@@ -26,12 +26,8 @@
 #include "core/stopwatch.hpp"
 #include "in_child.hpp"
 #include "octree/tetrahedralise.hpp"
-#include "pipeline/run_export.hpp"
-#include "pipeline/run_metric.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_sizing.hpp"
-#include "pipeline/run_skeleton.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
+#include "pipeline/export_field.hpp"
 #include "sizing/lattice.hpp"
 #include "sizing/quadros_size_field.hpp"
 #include "sizing/zhu_sizes.hpp"
@@ -66,15 +62,18 @@ json bench_input(const Input& input, const pipeline::PipelineOptions& base, bool
   r["input"] = input.file.filename().string();
   Summary summary;
   Stopwatch w;
-  const auto surface = pipeline::read_and_run_surface(input.file, base, summary);
+  auto stages = pipeline::run_pipeline(input.file, pipeline::Stage::surface, base, summary);
+  const auto& surface = *stages.surface;
   r["triangles"] = surface.surface.mesh.num_triangles();
   r["surface_s"] = w.seconds();
   w.restart();
-  const auto oct = pipeline::run_octree_stage(surface, base, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::octree, base, summary);
+  const auto& oct = *stages.octree;
   r["octree_s"] = w.seconds();
   r["leaves"] = oct.octree.tree.size();
   w.restart();
-  const auto skel = pipeline::run_skeleton_stage(oct, base, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::skeleton, base, summary);
+  const auto& skel = *stages.skeleton;
   r["skeleton_s"] = w.seconds();
   r["threads"] = omp_get_max_threads();
 
@@ -89,7 +88,7 @@ json bench_input(const Input& input, const pipeline::PipelineOptions& base, bool
   // Zhu, one function at a time.
   const sizing::ZhuInputs inputs{surface.split.mesh, surface.surface.patches.tri2patch,
                                  surface.curvature,  oct.octree.h_max,
-                                 oct.bvh.get(),      oct.octree.h_min};
+                                 stages.bvh.get(),   oct.octree.h_min};
   sizing::ZhuOptions zhu;
   zhu.fixed = {"patch:0:" + std::to_string(2 * oct.octree.h_min)};
   json z;
@@ -140,7 +139,7 @@ json bench_input(const Input& input, const pipeline::PipelineOptions& base, bool
 
   // The metric stage without and with every source.
   w.restart();
-  const auto plain = pipeline::run_metric_stage(surface, oct, skel, base, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::metric, base, summary);
   r["metric_plain_s"] = w.seconds();
   pipeline::PipelineOptions all = base;
   all.sizing.zhu = zhu;
@@ -150,7 +149,11 @@ json bench_input(const Input& input, const pipeline::PipelineOptions& base, bool
       all.sizing.quadros.curve_sources = true;
   Summary with;
   w.restart();
-  const auto met = pipeline::run_metric_stage(surface, oct, skel, all, with);
+  // The same run from its skeleton on, with every source on.
+  stages.sizing.reset();
+  stages.metric.reset();
+  pipeline::continue_pipeline(stages, pipeline::Stage::metric, all, with);
+  const auto& met = *stages.metric;
   r["metric_all_sources_s"] = w.seconds();
   r["sizing_s"] = with.at("timing.sizing_s");
   r["provenance"] = with.at("metric.provenance");

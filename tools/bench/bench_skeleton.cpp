@@ -21,17 +21,16 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <string>
 #include <vector>
 
+#include "core/angles.hpp"
 #include "core/log.hpp"
 #include "core/memory.hpp"
 #include "core/stopwatch.hpp"
 #include "in_child.hpp"
 #include "io/read_surface.hpp"
-#include "pipeline/run_octree.hpp"
-#include "pipeline/run_surface.hpp"
+#include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
 #include "skeleton/build_skeleton.hpp"
 #include "skeleton/cell_graph.hpp"
@@ -232,20 +231,21 @@ json run(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& opt
   r["threads"] = omp_get_max_threads();
   Summary summary;
   Stopwatch w;
-  const auto surface = pipeline::run_surface_stage(mesh, options, "bench", summary);
+  auto stages = pipeline::run_pipeline(mesh, "bench", pipeline::Stage::surface, options, summary);
   r["surface_s"] = w.seconds();
   w.restart();
-  const auto oct = pipeline::run_octree_stage(surface, options, summary);
+  pipeline::continue_pipeline(stages, pipeline::Stage::octree, options, summary);
+  const auto& oct = *stages.octree;
   r["octree_s"] = w.seconds();
   const auto& octree = oct.octree;
-  const auto& bvh = *oct.bvh;
+  const auto& bvh = *stages.bvh;
   r["leaves"] = octree.tree.size();
   std::cerr << "octree: " << octree.tree.size() << " leaves, " << r["octree_s"] << " s\n";
   r["rss_before_skeleton_mb"] = current_rss_mb();
   r["peak_rss_before_skeleton_mb"] = peak_rss_mb();
 
   const skeleton::Options sk;  // defaults: prune below 2π/3, τ from the Euclidean witness
-  r["prune_angle_deg"] = sk.prune_angle * 180 / std::numbers::pi;
+  r["prune_angle_deg"] = to_degrees(sk.prune_angle);
   r["thickness_from"] = skeleton::to_string(sk.thickness_from);
   r["solver_tolerance"] = sk.solver_tolerance;
   json phases;
@@ -462,7 +462,7 @@ int main(int argc, char** argv) {
   if (torus_fine_deg > 0) {
     // bench_octree's torus_1m_fine: a tree of ≥ 5M leaves driven by curvature alone.
     pipeline::PipelineOptions fine;
-    fine.octree.curvature_angle = torus_fine_deg * std::numbers::pi / 180;
+    fine.octree.curvature_angle = to_radians(torus_fine_deg);
     fine.octree.h_min = 0.002;
     report["torus_fine_deg"] = torus_fine_deg;
     const auto torus = shapes::torus(3.0, 1.0, 1000, 500);
@@ -471,7 +471,7 @@ int main(int argc, char** argv) {
   if (!case_path.empty()) {
     pipeline::PipelineOptions fine;
     fine.octree.h_min = case_h_min;
-    fine.octree.curvature_angle = case_curvature_deg * std::numbers::pi / 180;
+    fine.octree.curvature_angle = to_radians(case_curvature_deg);
     report["case_curvature_deg"] = case_curvature_deg;
     report["case_h_min"] = case_h_min;
     report["case"] = case_path;

@@ -1,11 +1,11 @@
 #pragma once
-// Exports of a metric field for other meshers (DESIGN.md stage 9): the field's octree
-// leaves cut into tets (octree::tetrahedralise), the field carried on them as
+// Exports of a metric field for other meshers (doc/design.md §9; doc/exports.md): the field's
+// octree leaves cut into tets (octree::tetrahedralise), the field carried on them as
 //  - gmsh-pos: NAME.pos, views "size" (SS) and, with tensors, "metric" (TS), constant per
 //    leaf, on the Kuhn split (six tets per leaf — conformity does not matter for values
-//    constant per leaf — against ~13 for the conforming mesh; export.gmsh-pos.tets). Still
-//    verbose: every tet repeats its 12 coordinates and its value at 4 nodes, about 1.1 kB
-//    per tet with both views;
+//    constant per leaf — against ~15 per solid leaf for the conforming mesh, ~16 over all leaves;
+//    export.gmsh-pos.tets). Still verbose: every tet repeats its 12 coordinates and its value at 4
+//    nodes, about 1.1 kB per tet with both views;
 //  - gmsh-msh: NAME.msh (MSH 4.1), $NodeData "size" (view 0) and, with tensors, "metric"
 //    (9 components);
 //  - mmg:      NAME.mesh + NAME.sol (Medit; type 3 tensors, or type 1 sizes);
@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "core/output_files.hpp"
 #include "core/summary.hpp"
 #include "metric/field.hpp"
 
@@ -71,10 +72,9 @@ std::vector<char> solid_leaves(const metric::MetricField& field);
 void export_field(const metric::MetricField& field, const std::filesystem::path& out_dir,
                   const ExportOptions& options, Summary& summary);
 
-/// `octometric export FIELD --format ... --out DIR`: loads FIELD (.omf), export_field,
-/// then DIR/summary.json (with input, timing.total_s, timing.write_s, memory). Nothing is
-/// left in DIR if it fails.
-void export_command(const std::filesystem::path& field_path, const std::filesystem::path& out_dir,
-                    const ExportOptions& options);
+/// The same into an output folder of a run: its files are registered in `out`, so they
+/// are kept or removed with the run's other files.
+void export_into(const metric::MetricField& field, OutputDirectory& out,
+                 const ExportOptions& options, Summary& summary);
 
 }  // namespace octometric::pipeline

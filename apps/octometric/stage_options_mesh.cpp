@@ -1,0 +1,108 @@
+// The options of the two meshing stages: the overlay hex mesh and the TetGen mesh.
+#include "option_values.hpp"
+#include "stage_options.hpp"
+
+namespace octometric::app {
+namespace {
+
+// How many cells the overlay grid has: given, or from the field.
+void add_hex_grid_options(po::options_description& d, hexmesh::Options& o) {
+  d.add_options()("hex.grid", value_of(o.grid),
+                  "N of the N x N x N overlay grid over the padded bounding box (0: not set; "
+                  "then the coarse grid when refining, else 100)");
+  d.add_options()("hex.grid-from-field", flag_of(o.grid_from_field),
+                  "cells per axis from the field: the hex.grid-quantile of the metric lengths of "
+                  "lines through the solid's box");
+  d.add_options()("hex.grid-quantile", value_of(o.grid_quantile),
+                  "quantile of the lines' metric lengths for hex.grid-from-field, in (0, 1]");
+}
+
+// Where the grid starts when refining, and the box it covers.
+void add_hex_box_options(po::options_description& d, hexmesh::Options& o) {
+  d.add_options()("hex.coarse-grid", value_of(o.coarse_grid),
+                  "N of the starting grid when refining with hex.grid = 0 (the paper's 5 x 5 x 5)");
+  d.add_options()("hex.margin", value_of(o.margin),
+                  "padding of the bounding box on every side, in grid cells");
+}
+
+// The pillowing rounds where the metric asks for smaller hexes.
+void add_hex_refinement_options(po::options_description& d, hexmesh::Options& o) {
+  d.add_options()("hex.refine", value_of(o.refine),
+                  "shrink-and-connect (pillowing) rounds where the metric asks for smaller "
+                  "hexes, then hex.dice splits in 8 (0: no refinement)");
+  d.add_options()("hex.refine-threshold", value_of(o.refine_threshold),
+                  "a hex is refined when its longest metric length exceeds this");
+  d.add_options()("hex.shrink-fraction", value_of(o.shrink_fraction),
+                  "how far pillowing moves each copied vertex into the shrink set, in (0, 1)");
+}
+
+// What follows the rounds: the dicing, and the budget of the whole refinement.
+void add_hex_dicing_options(po::options_description& d, hexmesh::Options& o) {
+  d.add_options()("hex.dice", value_of(o.dice),
+                  "splits of every hex in 8 after the refinement rounds (with hex.refine > 0)");
+  d.add_options()("hex.max-hexes", value_of(o.max_hexes),
+                  "hex budget of the refinement; exceeding it stops with exit code 4");
+}
+
+// The spring relocation of the vertices (Eq. 5) and when it stops.
+void add_hex_relocation_options(po::options_description& d, hexmesh::Options& o) {
+  d.add_options()("hex.relax", value_of(o.relax), "ω of the spring relocation (Eq. 5), in (0, 1]");
+  d.add_options()("hex.tolerance", value_of(o.tolerance),
+                  "relocation stops when no vertex moves by more than this fraction of its mean "
+                  "edge length");
+  d.add_options()("hex.max-iterations", value_of(o.max_iterations),
+                  "cap on the relocation iterations (0: no relocation)");
+}
+
+// How the metric is looked up and lengths measured (Eq. 6), and which hexes are inside.
+void add_hex_measurement_options(po::options_description& d, hexmesh::Options& o) {
+  d.add_options()("hex.interpolation",
+                  choice_of(o.interpolation, hexmesh::to_string, hexmesh::parse_interpolation),
+                  "metric lookup at vertices and centroids: cell (constant per leaf) or "
+                  "log-euclidean (trilinear in log M)");
+  d.add_options()("hex.length-intervals", value_of(o.length_intervals),
+                  "trapezoidal intervals per edge for the metric length (Eq. 6)");
+  d.add_options()("hex.inside", choice_of(o.inside, hexmesh::to_string, hexmesh::parse_inside_test),
+                  "a hex is inside the solid by its centroid or by all 8 corners (centroid, "
+                  "corners)");
+}
+
+// TetGen's quality bound and the sizes it meshes at.
+void add_tet_quality_options(po::options_description& d, tetmesh::Options& o) {
+  d.add_options()("tet.radius-edge", value_of(o.radius_edge),
+                  "radius-edge bound of TetGen's refinement: circumradius / shortest edge, >= 1");
+  d.add_options()("tet.size-factor", value_of(o.size_factor),
+                  "calibration: TetGen splits tets whose circumradius exceeds this x the size, so "
+                  "that edges come out at the field's size");
+  d.add_options()("tet.uniform", flag_of(o.uniform),
+                  "mesh at the field's smallest size over the solid everywhere (the uniform "
+                  "comparison)");
+}
+
+// The surface coarsening before TetGen, and the tet budget.
+void add_tet_coarsening_options(po::options_description& d, tetmesh::Options& o) {
+  d.add_options()("tet.coarsen", value_of(o.coarsen),
+                  "coarsen the surface to the wanted sizes before TetGen (true/false)");
+  d.add_options()("tet.coarsen-angle", degrees_of(o.coarsen_angle),
+                  "largest turn of a triangle's normal in one coarsening collapse, degrees");
+  d.add_options()("tet.max-elements", value_of(o.max_elements),
+                  "tet budget; exceeding it (or its estimate) stops with exit code 4");
+}
+
+}  // namespace
+
+void add_hex_options(po::options_description& d, hexmesh::Options& o) {
+  add_hex_grid_options(d, o);
+  add_hex_box_options(d, o);
+  add_hex_refinement_options(d, o);
+  add_hex_dicing_options(d, o);
+  add_hex_relocation_options(d, o);
+  add_hex_measurement_options(d, o);
+}
+
+void add_tet_options(po::options_description& d, tetmesh::Options& o) {
+  add_tet_quality_options(d, o);
+  add_tet_coarsening_options(d, o);
+}
+
+}  // namespace octometric::app

@@ -1,0 +1,140 @@
+#include "pipeline/driver.hpp"
+
+#include "core/assert.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/option_error.hpp"
+#include "core/stopwatch.hpp"
+#include "io/read_surface.hpp"
+
+namespace octometric::pipeline {
+namespace {
+
+// Records a stage's figures and prints its progress line.
+template <typename StageResult>
+void report(const StageResult& stage, Summary& summary) {
+  stage.record(summary);
+  stage.log();
+}
+
+// The BVH over the prepared surface, built once (records timing.bvh_s).
+const spatial::TriangleBVH& bvh_of(PipelineRun& run, Summary& summary) {
+  if (!run.bvh) {
+    const Stopwatch watch;
+    run.bvh = std::make_unique<spatial::TriangleBVH>(run.surface->surface.mesh);
+    summary.set("timing.bvh_s", watch.seconds());
+  }
+  return *run.bvh;
+}
+
+// The stages that make the field, up to `last` (at most metric).
+void run_field_stages(PipelineRun& run, Stage last, const PipelineOptions& options,
+                      Summary& summary) {
+  if (last >= Stage::octree && !run.octree) {
+    const auto& bvh = bvh_of(run, summary);
+    report(run.octree.emplace(run_octree_stage(*run.surface, bvh, options)), summary);
+  }
+  if (last >= Stage::skeleton && !run.skeleton)
+    report(run.skeleton.emplace(run_skeleton_stage(*run.octree, *run.bvh, options)), summary);
+  if (last >= Stage::sizing && !run.sizing)
+    report(run.sizing.emplace(
+               run_sizing_stage(*run.surface, *run.octree, *run.bvh, *run.skeleton, options)),
+           summary);
+  if (last >= Stage::metric && !run.metric)
+    report(run.metric.emplace(run_metric_stage(*run.surface, *run.octree, *run.bvh, *run.skeleton,
+                                               *run.sizing, options)),
+           summary);
+}
+
+// The tet stage; TetGen's complaints about the surface name the input.
+TetStage tet_stage_of(const PipelineRun& run, const PipelineOptions& options) {
+  try {
+    return run_tet_stage(run.surface->surface.mesh, run.field(), options);
+  } catch (const BadInput& e) {
+    throw BadInput(run.source + ": " + e.what());
+  }
+}
+
+// The field must have been built on this solid: at least inside its octree's root.
+void check_inside_field(const PipelineRun& run, const std::filesystem::path& field_path) {
+  const Box3 solid = bounding_box(run.surface->surface.mesh.V);
+  const octree::Frame& frame = run.field().frame();
+  const Vec3 root_max = frame.origin + Vec3::Constant(frame.root_size);
+  if (solid.empty() || (solid.min.array() < frame.origin.array()).any() ||
+      (solid.max.array() > root_max.array()).any())
+    throw BadInput(run.source + ": the surface's bounding box is not inside the octree of " +
+                   field_path.string() + ": not the surface the field was built from");
+}
+
+}  // namespace
+
+std::string_view to_string(Stage stage) {
+  static constexpr EnumName<Stage> kNames[] = {
+      {Stage::surface, "surface"}, {Stage::octree, "octree"}, {Stage::skeleton, "skeleton"},
+      {Stage::sizing, "sizing"},   {Stage::metric, "metric"}, {Stage::hex, "hex"},
+      {Stage::tet, "tet"}};
+  return enum_name(kNames, stage);
+}
+
+const metric::MetricField& PipelineRun::field() const {
+  OM_ASSERT(metric || saved_field, "no field: neither the metric stage nor a saved field");
+  return metric ? metric->field : *saved_field;
+}
+
+PipelineRun run_pipeline(const surface::TriangleMesh& input, const std::string& source, Stage last,
+                         const PipelineOptions& options, Summary& summary) {
+  options.validate();
+  PipelineRun run;
+  run.source = source;
+  const Stopwatch watch;
+  run.surface = std::make_unique<SurfaceStage>(run_surface_stage(input, options, source));
+  report(*run.surface, summary);
+  summary.set("timing.surface_s", watch.seconds());
+  continue_pipeline(run, last, options, summary);
+  return run;
+}
+
+PipelineRun run_pipeline(const std::filesystem::path& input, Stage last,
+                         const PipelineOptions& options, Summary& summary) {
+  options.validate();
+  const Stopwatch watch;
+  const surface::TriangleMesh mesh = io::read_surface(input);
+  const double read_s = watch.seconds();
+  summary.set("timing.read_s", read_s);
+  log_line("read", input.string() + ": " + std::to_string(mesh.num_triangles()) + " triangles in " +
+                       std::to_string(read_s) + " s");
+  return run_pipeline(mesh, input.string(), last, options, summary);
+}
+
+void continue_pipeline(PipelineRun& run, Stage last, const PipelineOptions& options,
+                       Summary& summary) {
+  OM_ASSERT(run.surface, "the surface stage runs first");
+  const bool consumer = last == Stage::hex || last == Stage::tet;
+  if (!(consumer && run.saved_field))
+    run_field_stages(run, consumer ? Stage::metric : last, options, summary);
+  if (last == Stage::hex && !run.hex) {
+    const auto& bvh = bvh_of(run, summary);
+    const Box3 solid = bounding_box(run.surface->surface.mesh.V);
+    report(run.hex.emplace(run_hex_stage(run.field(), bvh, solid, options)), summary);
+  }
+  if (last == Stage::tet && !run.tet) report(run.tet.emplace(tet_stage_of(run, options)), summary);
+}
+
+PipelineRun run_on_saved_field(const std::filesystem::path& field_path,
+                               const std::filesystem::path& surface_path, Stage last,
+                               const PipelineOptions& options, Summary& summary) {
+  options.validate();
+  const Stopwatch watch;
+  metric::MetricField field = metric::MetricField::load(field_path);
+  summary.set("timing.load_field_s", watch.seconds());
+  summary.set("field", field_path.string());
+  log_line(to_string(last),
+           field_path.string() + ": " + std::to_string(field.tree().size()) + " leaves");
+  PipelineRun run = run_pipeline(surface_path, Stage::surface, options, summary);
+  run.saved_field.emplace(std::move(field));
+  check_inside_field(run, field_path);
+  continue_pipeline(run, last, options, summary);
+  return run;
+}
+
+}  // namespace octometric::pipeline

@@ -1,0 +1,195 @@
+#include "pipeline/hex_stage.hpp"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/log.hpp"
+#include "core/memory.hpp"
+#include "core/number_text.hpp"
+#include "core/stopwatch.hpp"
+#include "hexmesh/overlay_grid.hpp"
+#include "hexmesh/quality.hpp"
+
+namespace octometric::pipeline {
+namespace {
+
+// The grid before refinement: N³, or the cells per axis the field asks for.
+void make_grid(HexStage& stage, const metric::MetricField& field, const Box3& solid) {
+  const hexmesh::Options& o = stage.options;
+  const Stopwatch watch;
+  const Index n = o.grid_cells();
+  stage.cells = {n, n, n};
+  if (o.grid_from_field && o.refine == 0)
+    stage.cells =
+        hexmesh::grid_cells_from_field(field, solid, o.grid_quantile, o.margin, hexmesh::kMaxGrid);
+  const auto& c = stage.cells;
+  stage.mesh = hexmesh::overlay_grid(hexmesh::padded_box(solid, c, o.margin), c[0], c[1], c[2]);
+  stage.grid_vertices = stage.mesh.vertices();
+  stage.grid_hexes = stage.mesh.hexes();
+  stage.grid_s = watch.seconds();
+}
+
+// Which hexes are inside, and their statistics (before relocation: also the submesh).
+hexmesh::InteriorHexes inside_and_stats(HexStage& stage, const metric::MetricField& field,
+                                        const spatial::TriangleBVH& bvh,
+                                        hexmesh::MeshStats& stats) {
+  const hexmesh::Options& o = stage.options;
+  Stopwatch clock;
+  hexmesh::InteriorHexes inside = hexmesh::interior_hexes(stage.mesh, bvh, o.inside);
+  stage.inside_s += clock.seconds();
+  clock.restart();
+  stats =
+      hexmesh::mesh_stats(stage.mesh, inside.inside, &field, o.interpolation, o.length_intervals);
+  stage.stats_s += clock.seconds();
+  return inside;
+}
+
+void record_stats(Summary& summary, const std::string& suffix, const hexmesh::MeshStats& s) {
+  summary.set("hex.elements_inside" + suffix, s.hexes);
+  summary.set("hex.inverted_inside" + suffix, s.inverted);
+  summary.set("hex.min_scaled_jacobian" + suffix, s.min_scaled_jacobian);
+  summary.set("hex.mean_scaled_jacobian" + suffix, s.mean_scaled_jacobian);
+  summary.set("hex.edges_inside" + suffix, s.edges);
+  summary.set("hex.metric_length_in_range" + suffix, s.fraction_in_range);
+  summary.set("hex.metric_length_short" + suffix, s.fraction_short);
+  summary.set("hex.metric_length_long" + suffix, s.fraction_long);
+  summary.set("hex.metric_length_mean" + suffix, s.mean_metric_length);
+  summary.set("hex.metric_length_min" + suffix, s.min_metric_length);
+  summary.set("hex.metric_length_max" + suffix, s.max_metric_length);
+}
+
+nlohmann::json step_json(const hexmesh::RefineStep& s) {
+  return {{"name", s.name},
+          {"hexes_before", s.hexes_before},
+          {"hexes_after", s.hexes_after},
+          {"vertices_after", s.vertices_after},
+          {"marked", s.marked},
+          {"shrink", s.shrink},
+          {"closed", s.closed},
+          {"opened", s.opened},
+          {"new_hexes", s.new_hexes},
+          {"inverted", s.conformity.inverted_hexes},
+          {"min_scaled_jacobian", s.conformity.min_scaled_jacobian},
+          {"seconds", s.seconds}};
+}
+
+void record_refinement(Summary& summary, const hexmesh::RefineReport& r) {
+  Index pillow_steps = 0;
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& s : r.steps) {
+    pillow_steps += s.name.rfind("pillow", 0) == 0;
+    steps.push_back(step_json(s));
+  }
+  summary.set("hex.refinement.marked", r.marked);
+  summary.set("hex.refinement.pillowed", r.pillowed);
+  summary.set("hex.refinement.pillow_steps", pillow_steps);
+  summary.set("hex.refinement.diced", r.diced);
+  summary.set("hex.refinement.elements_before", r.hexes_before);
+  summary.set("hex.refinement.elements_after", r.hexes_after);
+  summary.set("hex.refinement.steps", steps);
+}
+
+void record_relocation(Summary& summary, const hexmesh::RelocationReport& rel) {
+  summary.set("hex.relax_iterations", rel.iterations);
+  summary.set("hex.converged", rel.converged);
+  summary.set("hex.max_relative_move", rel.max_relative_move);
+  summary.set("hex.metric_queries", rel.metric_queries);
+  summary.set("hex.vertex_updates", rel.vertex_updates);
+  summary.set("hex.degenerate_edges", rel.degenerate_edges);
+  summary.set("hex.frozen_updates", rel.frozen_updates);
+}
+
+void log_refinement(Index n, const hexmesh::RefineReport& r) {
+  log_line("hex", std::to_string(n) + "^3 grid refined: " + std::to_string(r.hexes_before) +
+                      " -> " + std::to_string(r.hexes_after) + " hexes (" +
+                      std::to_string(r.marked) + " marked, " + std::to_string(r.pillowed) +
+                      " layer hexes, diced " + std::to_string(r.diced) + "x)");
+}
+
+// How the relocation ended, for the progress line.
+std::string relocation_end(const hexmesh::RelocationReport& rel, int max_iterations) {
+  if (rel.converged) return " (converged)";
+  if (rel.iterations >= max_iterations)
+    return " (stopped at the cap hex.max-iterations = " + std::to_string(max_iterations) +
+           ", not converged)";
+  return " (not converged)";
+}
+
+}  // namespace
+
+HexStage run_hex_stage(const metric::MetricField& field, const spatial::TriangleBVH& bvh,
+                       const Box3& solid, const PipelineOptions& options) {
+  options.hex.validate();
+  const Stopwatch watch;
+  HexStage stage;
+  stage.options = options.hex;
+  make_grid(stage, field, solid);
+  if (stage.options.refine > 0) {
+    const Stopwatch clock;
+    hexmesh::refine_to_metric(stage.mesh, field, stage.options, stage.refinement);
+    stage.refine_s = clock.seconds();
+    log_refinement(stage.cells[0], stage.refinement);
+  }
+  const auto inside_before = inside_and_stats(stage, field, bvh, stage.before);
+  Stopwatch clock;
+  stage.interior_before = hexmesh::extract_hexes(stage.mesh, inside_before.inside, true);
+  stage.stats_s += clock.seconds();
+  stage.relocation = hexmesh::relocate(stage.mesh, field, stage.options);
+  stage.inside = inside_and_stats(stage, field, bvh, stage.after);
+  clock.restart();
+  stage.scaled_jacobian = hexmesh::min_scaled_jacobians(stage.mesh);
+  stage.stats_s += clock.seconds();
+  stage.seconds = watch.seconds();
+  stage.peak_rss_mb = peak_rss_mb();
+  return stage;
+}
+
+void HexStage::record(Summary& summary) const {
+  const auto& o = options;
+  summary.set("hex.grid", cells[0] == cells[1] && cells[1] == cells[2] ? cells[0] : Index(0));
+  summary.set("hex.grid_cells", std::vector<Index>(cells.begin(), cells.end()));
+  summary.set("hex.grid_from_field", o.grid_from_field);
+  summary.set("hex.grid_vertices", grid_vertices);
+  summary.set("hex.grid_elements", grid_hexes);
+  summary.set("hex.margin", o.margin);
+  summary.set("hex.inside_test", hexmesh::to_string(o.inside));
+  summary.set("hex.interpolation", hexmesh::to_string(o.interpolation));
+  summary.set("hex.refine", o.refine);
+  if (o.refine > 0) record_refinement(summary, refinement);
+  const Index inverted = Index(std::count_if(scaled_jacobian.begin(), scaled_jacobian.end(),
+                                             [](double q) { return q <= 0; }));
+  summary.set("hex.vertices", mesh.vertices());
+  summary.set("hex.elements", mesh.hexes());
+  summary.set("hex.inverted", inverted);
+  summary.set("hex.min_scaled_jacobian_all",
+              scaled_jacobian.empty()
+                  ? 1.0
+                  : *std::min_element(scaled_jacobian.begin(), scaled_jacobian.end()));
+  record_stats(summary, "", after);
+  record_stats(summary, "_before", before);
+  summary.set("hex.relax", o.relax);
+  record_relocation(summary, relocation);
+  summary.set("timing.hex_grid_s", grid_s);
+  summary.set("timing.hex_refine_s", refine_s);
+  summary.set("timing.hex_relocate_s", relocation.seconds);
+  summary.set("timing.hex_inside_s", inside_s);
+  summary.set("timing.hex_stats_s", stats_s);
+  summary.set("timing.hex_s", seconds);
+  summary.set("memory.hex_peak_rss_mb", peak_rss_mb);
+}
+
+void HexStage::log() const {
+  const auto& rel = relocation;
+  log_line("hex", std::to_string(mesh.hexes()) + " hexes, " + std::to_string(after.hexes) +
+                      " inside (" + std::to_string(before.hexes) + " before relocation), " +
+                      std::to_string(after.inverted) + " inverted inside, scaled Jacobian " +
+                      decimals(after.min_scaled_jacobian) + " min " +
+                      decimals(after.mean_scaled_jacobian) + " mean; metric lengths in range " +
+                      percent(after.fraction_in_range) + " (" + percent(before.fraction_in_range) +
+                      " before); " + std::to_string(rel.iterations) + " relaxation iterations" +
+                      relocation_end(rel, options.max_iterations));
+}
+
+}  // namespace octometric::pipeline
