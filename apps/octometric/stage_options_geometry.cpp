@@ -74,7 +74,8 @@ void add_skeleton_options(po::options_description& d, skeleton::Options& o) {
                   "thickness at skeleton cells: chessboard (2δ), centre (2 × distance from the "
                   "cell centre) or euclidean (medial-ball estimate from the corners)");
   d.add_options()("skeleton.solver-tolerance", value_of(o.solver_tolerance),
-                  "relative residual to which the thickness system is solved");
+                  "the thickness solve stops when one more sweep would change no τ by more than "
+                  "this fraction of the largest τ held on the skeleton");
 }
 
 }  // namespace octometric::app

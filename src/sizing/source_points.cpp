@@ -90,115 +90,156 @@ std::vector<SourcePoint> curvature_sources(const surface::TriangleMesh& split,
   return out;
 }
 
-std::vector<SourcePoint> curve_sources(const surface::TriangleMesh& mesh,
-                                       const surface::FeatureEdges& features,
-                                       const QuadrosOptions& options, SizeBounds bounds,
-                                       Index* curves) {
-  const auto nE = static_cast<Index>(features.edges.rows());
-  std::vector<SourcePoint> out;
-  Index nV = mesh.num_vertices();
-  if (nE > 0) nV = std::max(nV, features.edges.maxCoeff() + 1);
-  std::vector<Index> degree(size_t(nV), 0);
-  for (Index e = 0; e < nE; ++e) {
-    ++degree[size_t(features.edges(e, 0))];
-    ++degree[size_t(features.edges(e, 1))];
-  }
-  // Curves: edges joined at vertices of feature degree 2 (as count_feature_curves).
-  std::vector<Index> parent = singleton_sets(nE), first(size_t(nV), -1);
-  for (Index e = 0; e < nE; ++e)
-    for (int k = 0; k < 2; ++k) {
-      const Index v = features.edges(e, k);
-      if (degree[size_t(v)] != 2) continue;
-      if (first[size_t(v)] < 0)
-        first[size_t(v)] = e;
-      else
-        unite_sets(parent, first[size_t(v)], e);
-    }
-  std::vector<std::pair<Index, Index>> curve_edge;  // (curve root, edge)
-  curve_edge.reserve(size_t(nE));
-  for (Index e = 0; e < nE; ++e) curve_edge.emplace_back(find_root(parent, e), e);
-  std::sort(curve_edge.begin(), curve_edge.end());
+namespace {
 
-  auto position = [&](Index v) { return mesh.vertex(v); };
-  auto other = [&](Index e, Index v) {
-    return features.edges(e, 0) == v ? features.edges(e, 1) : features.edges(e, 0);
-  };
+// The feature curves of Quadros §8: the feature edges joined at vertices of feature
+// degree 2 (as count_feature_curves), walked in an order that depends on positions only.
+class FeatureCurves {
+ public:
+  FeatureCurves(const surface::TriangleMesh& mesh, const surface::FeatureEdges& features)
+      : mesh_(mesh), features_(features) {
+    const auto nE = static_cast<Index>(features.edges.rows());
+    Index nV = mesh.num_vertices();
+    if (nE > 0) nV = std::max(nV, features.edges.maxCoeff() + 1);
+    degree_.assign(size_t(nV), 0);
+    for (Index e = 0; e < nE; ++e) {
+      ++degree_[size_t(features.edges(e, 0))];
+      ++degree_[size_t(features.edges(e, 1))];
+    }
+    group_edges(nE, nV);
+  }
+
+  /// (curve root, edge) for every feature edge, sorted: each curve a contiguous range.
+  const std::vector<std::pair<Index, Index>>& curve_edges() const { return curve_edge_; }
+
+  /// The vertex positions along the curve of curve_edges()[begin, end).
+  std::vector<Vec3> polyline(size_t begin, size_t end) {
+    incidence_.clear();
+    for (size_t k = begin; k < end; ++k)
+      for (int c = 0; c < 2; ++c)
+        incidence_.emplace_back(features_.edges(curve_edge_[k].second, c), Index(k - begin));
+    std::sort(incidence_.begin(), incidence_.end());
+    return walk(begin, end, start_vertex());
+  }
+
+ private:
+  // Curves: edges joined at vertices of feature degree 2.
+  void group_edges(Index nE, Index nV) {
+    std::vector<Index> parent = singleton_sets(nE), first(size_t(nV), -1);
+    for (Index e = 0; e < nE; ++e)
+      for (int k = 0; k < 2; ++k) {
+        const Index v = features_.edges(e, k);
+        if (degree_[size_t(v)] != 2) continue;
+        if (first[size_t(v)] < 0)
+          first[size_t(v)] = e;
+        else
+          unite_sets(parent, first[size_t(v)], e);
+      }
+    curve_edge_.reserve(size_t(nE));
+    for (Index e = 0; e < nE; ++e) curve_edge_.emplace_back(find_root(parent, e), e);
+    std::sort(curve_edge_.begin(), curve_edge_.end());
+  }
+
+  Vec3 position(Index v) const { return mesh_.vertex(v); }
+  Index other(Index e, Index v) const {
+    return features_.edges(e, 0) == v ? features_.edges(e, 1) : features_.edges(e, 0);
+  }
   // Lexicographically first by position (vertex index on equal positions).
-  auto before = [&](Index a, Index b) {
+  bool before(Index a, Index b) const {
     const Vec3 pa = position(a), pb = position(b);
     if (less_position(pa, pb)) return true;
     if (less_position(pb, pa)) return false;
     return a < b;
-  };
+  }
 
-  Index count = 0;
-  std::vector<std::pair<Index, Index>> incidence;  // (vertex, edge within the curve), sorted
-  std::vector<char> used;
-  std::vector<Vec3> polyline;
-  std::vector<double> arc;
-  for (size_t begin = 0; begin < curve_edge.size();) {
-    size_t end = begin;
-    while (end < curve_edge.size() && curve_edge[end].first == curve_edge[begin].first) ++end;
-    ++count;
-    incidence.clear();
-    for (size_t k = begin; k < end; ++k)
-      for (int c = 0; c < 2; ++c)
-        incidence.emplace_back(features.edges(curve_edge[k].second, c), Index(k - begin));
-    std::sort(incidence.begin(), incidence.end());
-    // Start at a corner (feature degree ≠ 2) if the curve has one, else anywhere on the
-    // loop; the first such vertex by position, so the walk does not depend on numbering.
+  // A corner (feature degree ≠ 2) if the curve has one, else anywhere on the loop; the
+  // first such vertex by position, so the walk does not depend on numbering.
+  Index start_vertex() const {
     Index start = -1;
     bool corner = false;
-    for (const auto& [v, e] : incidence) {
-      const bool c = degree[size_t(v)] != 2;
+    for (const auto& [v, e] : incidence_) {
+      const bool c = degree_[size_t(v)] != 2;
       if (start < 0 || (c && !corner) || (c == corner && before(v, start))) {
         start = v;
         corner = c;
       }
     }
-    // Walk the chain: at each vertex the one unused edge of this curve (at the start of a
-    // loop through a corner, the one towards the first neighbour by position).
-    used.assign(end - begin, 0);
-    auto edge = [&](Index local) { return curve_edge[begin + size_t(local)].second; };
-    polyline.assign(1, position(start));
+    return start;
+  }
+
+  // The chain from `start`: at each vertex the one unused edge of this curve (at the start
+  // of a loop through a corner, the one towards the first neighbour by position).
+  std::vector<Vec3> walk(size_t begin, size_t end, Index start) {
+    used_.assign(end - begin, 0);
+    auto edge = [&](Index local) { return curve_edge_[begin + size_t(local)].second; };
+    std::vector<Vec3> polyline(1, position(start));
     for (Index v = start;;) {
       Index next_edge = -1;
       auto range =
-          std::equal_range(incidence.begin(), incidence.end(), std::make_pair(v, Index(-1)),
+          std::equal_range(incidence_.begin(), incidence_.end(), std::make_pair(v, Index(-1)),
                            [](const auto& a, const auto& b) { return a.first < b.first; });
       for (auto it = range.first; it != range.second; ++it) {
-        if (used[size_t(it->second)]) continue;
+        if (used_[size_t(it->second)]) continue;
         if (next_edge < 0 || before(other(edge(it->second), v), other(edge(next_edge), v)))
           next_edge = it->second;
       }
       if (next_edge < 0) break;
-      used[size_t(next_edge)] = 1;
+      used_[size_t(next_edge)] = 1;
       v = other(edge(next_edge), v);
       polyline.push_back(position(v));
     }
-    arc.assign(1, 0.0);
-    for (size_t k = 1; k < polyline.size(); ++k)
-      arc.push_back(arc.back() + (polyline[k] - polyline[k - 1]).norm());
-    const double length = arc.back();
-    if (!(length > 0)) {
-      begin = end;
-      continue;
-    }
-    const double size = std::clamp(length / options.curve_divisions, bounds.d_min, bounds.d_max);
-    const Index points = std::max<Index>(1, Index(std::ceil(length / size * (1 - 1e-12))));
-    size_t segment = 1;
-    for (Index k = 0; k < points; ++k) {
-      const double s = (k + 0.5) * length / points;
-      while (segment + 1 < arc.size() && arc[segment] < s) ++segment;
-      const double piece = arc[segment] - arc[segment - 1];
-      const double u = piece > 0 ? (s - arc[segment - 1]) / piece : 0.0;
-      SourcePoint p;
-      p.centre = (1 - u) * polyline[segment - 1] + u * polyline[segment];
-      p.size = size;
-      p.scope = options.curve_scope * size;
-      p.type = SourceType::curve;
-      out.push_back(p);
-    }
+    return polyline;
+  }
+
+  const surface::TriangleMesh& mesh_;
+  const surface::FeatureEdges& features_;
+  std::vector<Index> degree_;
+  std::vector<std::pair<Index, Index>> curve_edge_;
+  std::vector<std::pair<Index, Index>> incidence_;  // (vertex, edge within the curve), sorted
+  std::vector<char> used_;
+};
+
+// Quadros §8's curve sources: ⌈L / size⌉ points at the middles of equal arcs of a curve
+// of length L, size = L / curve_divisions clamped to the bounds.
+void place_curve_points(const std::vector<Vec3>& polyline, const QuadrosOptions& options,
+                        SizeBounds bounds, std::vector<SourcePoint>& out) {
+  std::vector<double> arc(1, 0.0);
+  for (size_t k = 1; k < polyline.size(); ++k)
+    arc.push_back(arc.back() + (polyline[k] - polyline[k - 1]).norm());
+  const double length = arc.back();
+  if (!(length > 0)) return;
+  const double size = std::clamp(length / options.curve_divisions, bounds.d_min, bounds.d_max);
+  const Index points = std::max<Index>(1, Index(std::ceil(length / size * (1 - 1e-12))));
+  size_t segment = 1;
+  for (Index k = 0; k < points; ++k) {
+    const double s = (k + 0.5) * length / points;
+    while (segment + 1 < arc.size() && arc[segment] < s) ++segment;
+    const double piece = arc[segment] - arc[segment - 1];
+    const double u = piece > 0 ? (s - arc[segment - 1]) / piece : 0.0;
+    SourcePoint p;
+    p.centre = (1 - u) * polyline[segment - 1] + u * polyline[segment];
+    p.size = size;
+    p.scope = options.curve_scope * size;
+    p.type = SourceType::curve;
+    out.push_back(p);
+  }
+}
+
+}  // namespace
+
+std::vector<SourcePoint> curve_sources(const surface::TriangleMesh& mesh,
+                                       const surface::FeatureEdges& features,
+                                       const QuadrosOptions& options, SizeBounds bounds,
+                                       Index* curves) {
+  FeatureCurves walker(mesh, features);
+  const auto& curve_edge = walker.curve_edges();
+  std::vector<SourcePoint> out;
+  Index count = 0;
+  for (size_t begin = 0; begin < curve_edge.size();) {
+    size_t end = begin;
+    while (end < curve_edge.size() && curve_edge[end].first == curve_edge[begin].first) ++end;
+    ++count;
+    place_curve_points(walker.polyline(begin, end), options, bounds, out);
     begin = end;
   }
   if (curves) *curves = count;

@@ -24,7 +24,7 @@ struct Options {
   ThicknessFrom thickness_from = ThicknessFrom::euclidean;
   /// The thickness system is solved until one more sweep of Eq. 2 would change no τ by
   /// more than this fraction of the largest τ (thickness.hpp). The error in τ is then
-  /// about 20× this (measured: 2e-5 at 1e-6, 8e-8 at 1e-8).
+  /// about 20× this (doc/skeleton.md).
   double solver_tolerance = 1e-6;
 
   /// Throws BadOption naming the key of an out-of-range value.
