@@ -13,20 +13,21 @@
 
 namespace octometric::hexmesh {
 
-MeshStats mesh_stats(const HexMesh& mesh, std::span<const std::uint8_t> keep,
-                     const metric::MetricField* field, metric::Interpolation how,
-                     int length_intervals) {
-  OM_ASSERT(keep.empty() || keep.size() == size_t(mesh.hexes()),
-            "mesh_stats: the subset must have one flag per hex");
-  OM_ASSERT(length_intervals >= 1, "mesh_stats: length_intervals must be >= 1");
+namespace {
+
+// Whether hex h is in the subset (all hexes when keep is empty).
+bool kept(std::span<const std::uint8_t> keep, std::ptrdiff_t h) {
+  return keep.empty() || keep[size_t(h)] != 0;
+}
+
+// The subset's hex count and scaled-Jacobian figures (hexmesh/quality.hpp).
+void quality_stats(const HexMesh& mesh, std::span<const std::uint8_t> keep, MeshStats& s) {
   const std::ptrdiff_t nh = mesh.hexes();
-  auto kept = [&](std::ptrdiff_t h) { return keep.empty() || keep[size_t(h)] != 0; };
-  MeshStats s;
   s.min_scaled_jacobian = 1;
   const std::vector<double> sj = min_scaled_jacobians(mesh);
   double sum = 0;
   for (std::ptrdiff_t h = 0; h < nh; ++h) {
-    if (!kept(h)) continue;
+    if (!kept(keep, h)) continue;
     const double q = sj[size_t(h)];
     ++s.hexes;
     sum += q;
@@ -34,27 +35,49 @@ MeshStats mesh_stats(const HexMesh& mesh, std::span<const std::uint8_t> keep,
     if (q <= 0) ++s.inverted;
   }
   s.mean_scaled_jacobian = s.hexes > 0 ? sum / double(s.hexes) : 0;
-  if (!field || s.hexes == 0) return s;
+}
 
-  Hexes subset(s.hexes, 8);
+// The unique edges of the subset's `count` hexes.
+Edges subset_edges(const HexMesh& mesh, std::span<const std::uint8_t> keep, Index count) {
+  const std::ptrdiff_t nh = mesh.hexes();
+  Hexes subset(count, 8);
   for (std::ptrdiff_t h = 0, row = 0; h < nh; ++h)
-    if (kept(h)) subset.row(row++) = mesh.H.row(h);
-  const Edges edges = build_edges(subset, mesh.vertices());
-  // Metrics at the vertices the edges use, one query each.
+    if (kept(keep, h)) subset.row(row++) = mesh.H.row(h);
+  return build_edges(subset, mesh.vertices());
+}
+
+// The vertices the edges use, in vertex order, and their metrics.
+struct VertexMetrics {
+  std::vector<Index> slot;  ///< per mesh vertex: its index in points, or -1
+  std::vector<Vec3> points;
+  std::vector<metric::Metric> M;
+};
+
+// The metrics at the vertices the edges use, one query each.
+VertexMetrics vertex_metrics(const HexMesh& mesh, const Edges& edges,
+                             const metric::MetricField& field, metric::Interpolation how) {
   std::vector<std::uint8_t> used(size_t(mesh.vertices()), 0);
   for (std::ptrdiff_t e = 0; e < edges.rows(); ++e)
     used[size_t(edges(e, 0))] = used[size_t(edges(e, 1))] = 1;
-  std::vector<Index> ids;
-  std::vector<Vec3> points;
-  std::vector<Index> slot(size_t(mesh.vertices()), -1);
+  VertexMetrics vm;
+  vm.slot.assign(size_t(mesh.vertices()), -1);
   for (Index v = 0; v < mesh.vertices(); ++v)
     if (used[size_t(v)]) {
-      slot[size_t(v)] = Index(points.size());
-      points.push_back(mesh.V.row(v).transpose());
+      vm.slot[size_t(v)] = Index(vm.points.size());
+      vm.points.push_back(mesh.V.row(v).transpose());
     }
-  std::vector<metric::Metric> M(points.size());
-  field->metrics_at(points, M, how);
+  vm.M.resize(vm.points.size());
+  field.metrics_at(vm.points, vm.M, how);
+  return vm;
+}
 
+// The metric length of every edge (Tchon Eq. 6, trapezoidal rule, length_intervals).
+std::vector<double> edge_lengths(const Edges& edges, const VertexMetrics& vm,
+                                 const metric::MetricField& field, metric::Interpolation how,
+                                 int length_intervals) {
+  const std::vector<Index>& slot = vm.slot;
+  const std::vector<Vec3>& points = vm.points;
+  const std::vector<metric::Metric>& M = vm.M;
   const std::ptrdiff_t ne = edges.rows();
   std::vector<double> length(static_cast<size_t>(ne));
 #pragma omp parallel for schedule(static)
@@ -65,9 +88,15 @@ MeshStats mesh_stats(const HexMesh& mesh, std::span<const std::uint8_t> keep,
         0.5 * (metric::metric_length(M[size_t(a)], d) + metric::metric_length(M[size_t(b)], d));
     for (int k = 1; k < length_intervals; ++k)
       l += metric::metric_length(
-          field->metric_at(Vec3(points[size_t(a)] + (double(k) / length_intervals) * d), how), d);
+          field.metric_at(Vec3(points[size_t(a)] + (double(k) / length_intervals) * d), how), d);
     length[size_t(e)] = l / length_intervals;
   }
+  return length;
+}
+
+// The edge-length figures: min, max, mean and the shares below, in and above [1/√2, √2].
+void length_stats(const std::vector<double>& length, MeshStats& s) {
+  const std::ptrdiff_t ne = std::ptrdiff_t(length.size());
   const double lo = std::numbers::sqrt2 / 2, hi = std::numbers::sqrt2;
   double total = 0;
   Index in_range = 0, shorter = 0, longer = 0;
@@ -93,6 +122,22 @@ MeshStats mesh_stats(const HexMesh& mesh, std::span<const std::uint8_t> keep,
   } else {
     s.min_metric_length = 0;
   }
+}
+
+}  // namespace
+
+MeshStats mesh_stats(const HexMesh& mesh, std::span<const std::uint8_t> keep,
+                     const metric::MetricField* field, metric::Interpolation how,
+                     int length_intervals) {
+  OM_ASSERT(keep.empty() || keep.size() == size_t(mesh.hexes()),
+            "mesh_stats: the subset must have one flag per hex");
+  OM_ASSERT(length_intervals >= 1, "mesh_stats: length_intervals must be >= 1");
+  MeshStats s;
+  quality_stats(mesh, keep, s);
+  if (!field || s.hexes == 0) return s;
+  const Edges edges = subset_edges(mesh, keep, s.hexes);
+  const VertexMetrics vm = vertex_metrics(mesh, edges, *field, how);
+  length_stats(edge_lengths(edges, vm, *field, how, length_intervals), s);
   return s;
 }
 

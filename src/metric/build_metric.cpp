@@ -257,22 +257,14 @@ Index diffuse_metrics(const octree::Octree& octree, const skeleton::CellGraph& g
   return Index(std::count(violation.begin(), violation.end(), 1));
 }
 
-std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeometry& surface,
-                                 const std::vector<double>& thickness, const Options& options,
-                                 MetricReport& report, const skeleton::CellGraph* graph,
-                                 std::span<const SizeSource> sources,
-                                 std::vector<Provenance>* provenance_out) {
-  options.validate();
-  report = {};
+namespace {
+
+// Boundary leaves (Tchon Eq. 3): M from the closest surface frame; label h_τ or h_κ1, the smaller.
+void boundary_metrics(const octree::Octree& octree, const SurfaceGeometry& surface,
+                      const std::vector<double>& thickness, const Options& options,
+                      std::vector<Metric>& metrics, std::vector<Provenance>& provenance) {
   const auto& tree = octree.tree;
   const Index leaves = tree.size();
-  const double diagonal = bounding_box(surface.bvh.mesh().V).diagonal();
-  report.h_inf = options.h_inf > 0 ? options.h_inf : diagonal;
-  std::vector<Metric> metrics(size_t(leaves), Metric::identity_scaled(report.h_inf));
-  std::vector<Provenance> provenance(size_t(leaves), Provenance::exterior);
-
-  // 1. Boundary leaves.
-  Stopwatch watch;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(leaves); ++i) {
     if (octree.cell_class[size_t(i)] != octree::CellClass::boundary) continue;
@@ -284,16 +276,23 @@ std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeom
                                                   : std::numeric_limits<double>::infinity();
     provenance[size_t(i)] = h_tau <= h_kappa ? Provenance::thickness : Provenance::curvature;
   }
+}
+
+// The report's leaf counts per cell class (boundary, interior, exterior).
+void count_classes(const octree::Octree& octree, MetricReport& report) {
   for (const auto c : octree.cell_class) {
     if (c == octree::CellClass::boundary) ++report.boundary;
     if (c == octree::CellClass::interior) ++report.interior;
     if (c == octree::CellClass::exterior) ++report.exterior;
   }
-  report.boundary_s = watch.seconds();
+}
 
-  // 2. Diffusion into the interior leaves: six components (or their logarithms), one
-  //    Laplacian, one factor.
-  watch.restart();
+// Diffusion into the interior leaves (Tchon Eq. 4) and their labels; a null graph is built.
+void diffuse_interior(const octree::Octree& octree, const skeleton::CellGraph* graph,
+                      const Options& options, std::vector<Metric>& metrics,
+                      std::vector<Provenance>& provenance, MetricReport& report) {
+  const Index leaves = octree.tree.size();
+  Stopwatch watch;
   skeleton::CellGraph built;
   if (!graph) {
     built = skeleton::build_cell_graph(octree);
@@ -308,6 +307,12 @@ std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeom
                       octree.h_min, std::max(octree.h_max, report.h_inf), report.solve);
   report.diffusion_s = watch.seconds();
   label_interior(*graph, fixed, provenance);
+}
+
+// Labels clamp the solid's leaves whose smallest size sits at h_min or h_max.
+void label_clamped(const octree::Octree& octree, const std::vector<Metric>& metrics,
+                   std::vector<Provenance>& provenance) {
+  const Index leaves = octree.tree.size();
 #pragma omp parallel for schedule(static) if (leaves >= 65536)
   for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(leaves); ++i) {
     if (octree.cell_class[size_t(i)] == octree::CellClass::exterior) continue;
@@ -315,8 +320,13 @@ std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeom
     if (h3 <= octree.h_min * (1 + 1e-9) || h3 >= octree.h_max * (1 - 1e-9))
       provenance[size_t(i)] = Provenance::clamp;
   }
+}
 
-  // 3. Other size sources: M ∩ I/s², the smallest source winning (the first on ties).
+// Size sources (beyond Tchon): M ∩ I/s², the smallest source winning (the first on ties).
+void intersect_sources(const octree::Octree& octree, std::span<const SizeSource> sources,
+                       std::vector<Metric>& metrics, std::vector<Provenance>& provenance,
+                       MetricReport& report) {
+  const Index leaves = octree.tree.size();
   for (const auto& source : sources)
     OM_ASSERT(source.size.size() == size_t(leaves), "a size source of another tree");
   if (!sources.empty()) {
@@ -342,15 +352,44 @@ std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeom
     }
     report.lowered_by_sources = Index(std::count(lowered.begin(), lowered.end(), 1));
   }
+}
 
-  // 4. Gradation.
-  watch.restart();
+// Gradation (beyond Tchon) at options.gradation, labelling the solid's leaves it lowered.
+void grade(const octree::Octree& octree, const Options& options, std::vector<Metric>& metrics,
+           std::vector<Provenance>& provenance, MetricReport& report) {
+  const Index leaves = octree.tree.size();
+  Stopwatch watch;
   std::vector<char> graded;
   report.graded = apply_gradation(octree, metrics, options.gradation, nullptr, &graded);
   for (Index i = 0; i < leaves; ++i)  // exterior leaves stay exterior, graded or not
     if (graded[size_t(i)] && octree.cell_class[size_t(i)] != octree::CellClass::exterior)
       provenance[size_t(i)] = Provenance::gradation;
   report.gradation_s = watch.seconds();
+}
+
+}  // namespace
+
+std::vector<Metric> build_metric(const octree::Octree& octree, const SurfaceGeometry& surface,
+                                 const std::vector<double>& thickness, const Options& options,
+                                 MetricReport& report, const skeleton::CellGraph* graph,
+                                 std::span<const SizeSource> sources,
+                                 std::vector<Provenance>* provenance_out) {
+  options.validate();
+  report = {};
+  const Index leaves = octree.tree.size();
+  const double diagonal = bounding_box(surface.bvh.mesh().V).diagonal();
+  report.h_inf = options.h_inf > 0 ? options.h_inf : diagonal;
+  std::vector<Metric> metrics(size_t(leaves), Metric::identity_scaled(report.h_inf));
+  std::vector<Provenance> provenance(size_t(leaves), Provenance::exterior);
+
+  Stopwatch watch;
+  boundary_metrics(octree, surface, thickness, options, metrics, provenance);
+  count_classes(octree, report);
+  report.boundary_s = watch.seconds();
+  diffuse_interior(octree, graph, options, metrics, provenance, report);
+  label_clamped(octree, metrics, provenance);
+  intersect_sources(octree, sources, metrics, provenance, report);
+  grade(octree, options, metrics, provenance, report);
   for (const auto p : provenance) ++report.provenance[size_t(p)];
   if (provenance_out) *provenance_out = std::move(provenance);
   return metrics;
