@@ -175,6 +175,6 @@ if look:
     print("  look at it:   " + "\n                ".join(look) + "   (doc/viewing.md)")
 if iterations is not None and not get("hex.converged"):
     higher = max(int(default or 0), 2 * int(iterations))
-    print(f"  converge it:  {rel(cli)} {command} cases/{case}/input.stl --config "
+    print(f"  run longer:   {rel(cli)} {command} cases/{case}/input.stl --config "
           f"cases/{case}/case.ini --out out/{case}-{higher} --hex.max-iterations {higher}")
 EOF
