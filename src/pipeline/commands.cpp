@@ -41,6 +41,18 @@ void write_octree_vtu(OutputDirectory& out, const PipelineRun& run) {
   io::write_octree_vtu(out.file("octree.vtu"), octree.frame, octree.tree, fields);
 }
 
+// The end of every command once its stages ran: `write(out)` the files into the folder
+// (timed as timing.write_s), then finish_command.
+template <typename Write>
+void write_and_finish(const std::filesystem::path& out_dir, Summary& summary,
+                      const std::filesystem::path& input, const Stopwatch& total, Write&& write) {
+  OutputDirectory out(out_dir);
+  out.create();
+  const Stopwatch watch;
+  write(out);
+  finish_command(out, summary, input, total, watch);
+}
+
 // The one shape of the commands that start from a surface file: run the pipeline up
 // to `last`, then `write` the files into the folder and finish.
 template <typename Write>
@@ -49,11 +61,8 @@ void surface_file_command(const std::filesystem::path& input, const std::filesys
   Summary summary;
   const Stopwatch total;
   const PipelineRun run = run_pipeline(input, last, options, summary);
-  OutputDirectory out(out_dir);
-  out.create();
-  const Stopwatch watch;
-  write(out, run, summary);
-  finish_command(out, summary, input, total, watch);
+  write_and_finish(out_dir, summary, input, total,
+                   [&](OutputDirectory& out) { write(out, run, summary); });
 }
 
 std::vector<Vec3> read_points(std::istream& points, const std::string& source) {
@@ -125,11 +134,8 @@ void hex_command(const std::filesystem::path& field_path, const std::filesystem:
   const Stopwatch total;
   const PipelineRun run =
       run_on_saved_field(field_path, surface_path, Stage::hex, options, summary);
-  OutputDirectory out(out_dir);
-  out.create();
-  const Stopwatch watch;
-  write_hex_outputs(out, *run.hex);
-  finish_command(out, summary, surface_path, total, watch);
+  write_and_finish(out_dir, summary, surface_path, total,
+                   [&](OutputDirectory& out) { write_hex_outputs(out, *run.hex); });
 }
 
 void tet_command(const std::filesystem::path& input, const std::filesystem::path& field_path,
@@ -137,11 +143,8 @@ void tet_command(const std::filesystem::path& input, const std::filesystem::path
   Summary summary;
   const Stopwatch total;
   const PipelineRun run = run_on_saved_field(field_path, input, Stage::tet, options, summary);
-  OutputDirectory out(out_dir);
-  out.create();
-  const Stopwatch watch;
-  write_tet_outputs(out, *run.tet);
-  finish_command(out, summary, input, total, watch);
+  write_and_finish(out_dir, summary, input, total,
+                   [&](OutputDirectory& out) { write_tet_outputs(out, *run.tet); });
 }
 
 void export_command(const std::filesystem::path& field_path, const std::filesystem::path& out_dir,
@@ -150,11 +153,8 @@ void export_command(const std::filesystem::path& field_path, const std::filesyst
   Summary summary;
   const Stopwatch total;
   const metric::MetricField field = metric::MetricField::load(field_path);
-  OutputDirectory out(out_dir);
-  out.create();
-  const Stopwatch watch;
-  export_into(field, out, options, summary);
-  finish_command(out, summary, field_path, total, watch);
+  write_and_finish(out_dir, summary, field_path, total,
+                   [&](OutputDirectory& out) { export_into(field, out, options, summary); });
 }
 
 void query_command(const std::filesystem::path& field_path, std::istream& points,
