@@ -33,3 +33,9 @@ add_subdirectory(paraview)
 if(TARGET test_io)
   target_link_libraries(test_io PRIVATE ${VTK_LIBRARIES})
 endif()
+
+# The repository is self-contained: no file points to DESIGN.md or the papers' text files
+# outside it (doc/design.md holds the design; the papers are cited by author and year).
+add_test(NAME "docs: no reference to design files outside the repository"
+         COMMAND sh -c "! grep -rnI -e 'DESIGN\\.md' -e 'papers/[a-z-]*\\.txt' --exclude-dir=.git --exclude-dir='build*' --exclude-dir=out --exclude=CMakeLists.txt '${PROJECT_SOURCE_DIR}'")
+set_tests_properties("docs: no reference to design files outside the repository" PROPERTIES LABELS docs)

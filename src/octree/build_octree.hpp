@@ -1,5 +1,5 @@
 #pragma once
-// The octree stage (Tchon §3.2, DESIGN.md stage 3):
+// The octree stage (Tchon §3.2; doc/design.md §3):
 //  1. curvature refinement: each triangle has a target h_κ = θ / max|κ| over its corners,
 //     clamped to [h_min, h_max]; a leaf is marked while it is larger than the target of a
 //     triangle whose bounding box it interferes with; the marked set is grown by the
