@@ -46,12 +46,17 @@ void add_hex_dicing_options(po::options_description& d, hexmesh::Options& o) {
 
 // The spring relocation of the vertices (Eq. 5) and when it stops.
 void add_hex_relocation_options(po::options_description& d, hexmesh::Options& o) {
-  d.add_options()("hex.relax", value_of(o.relax), "ω of the spring relocation (Eq. 5), in (0, 1]");
+  d.add_options()("hex.solver", choice_of(o.solver, hexmesh::to_string, hexmesh::parse_solver),
+                  "how the spring relocation (Eq. 5) is solved: picard (frozen stiffnesses, "
+                  "the linear systems solved exactly, repeated) or jacobi (the paper's sweep)");
+  d.add_options()("hex.relax", value_of(o.relax),
+                  "ω of the jacobi solver's sweep (Eq. 5), in (0, 1]");
   d.add_options()("hex.tolerance", value_of(o.tolerance),
-                  "relocation stops when no vertex moves by more than this fraction of its mean "
-                  "edge length");
+                  "relocation stops when Eq. 5 moves no vertex by more than this fraction of "
+                  "its mean edge length");
   d.add_options()("hex.max-iterations", value_of(o.max_iterations),
-                  "cap on the relocation iterations (0: no relocation)");
+                  "cap on the relocation iterations: picard's solves or jacobi's sweeps (0: no "
+                  "relocation)");
 }
 
 // How the metric is looked up and lengths measured (Eq. 6), and which hexes are inside.

@@ -11,6 +11,7 @@ constexpr OptionError bad{"hex"};
 
 constexpr EnumName<InsideTest> kInsideTests[] = {{InsideTest::centroid, "centroid"},
                                                  {InsideTest::corners, "corners"}};
+constexpr EnumName<Solver> kSolvers[] = {{Solver::picard, "picard"}, {Solver::jacobi, "jacobi"}};
 constexpr EnumName<metric::Interpolation> kInterpolations[] = {
     {metric::Interpolation::cell, "cell"}, {metric::Interpolation::log_euclidean, "log-euclidean"}};
 
@@ -25,6 +26,14 @@ const char* to_string(InsideTest t) {
 
 InsideTest parse_inside_test(const std::string& text) {
   return parse_enum(kInsideTests, bad, "inside", text);
+}
+
+const char* to_string(Solver s) {
+  return enum_name(kSolvers, s);
+}
+
+Solver parse_solver(const std::string& text) {
+  return parse_enum(kSolvers, bad, "solver", text);
 }
 
 const char* to_string(metric::Interpolation how) {

@@ -19,6 +19,15 @@ const char* to_string(InsideTest t);  ///< "centroid", "corners"
 /// Inverse of to_string; throws BadOption naming the key for anything else.
 InsideTest parse_inside_test(const std::string& text);
 
+/// How the relocation finds Eq. 5's fixed point (hexmesh/relocate.hpp).
+enum class Solver {
+  picard,  ///< frozen stiffnesses, the three weighted-Laplacian systems solved by CG, repeated
+  jacobi,  ///< the paper's sweep: x_i ← x_i + ω (k-weighted mean of the neighbours − x_i)
+};
+const char* to_string(Solver s);  ///< "picard", "jacobi"
+/// Inverse of to_string; throws BadOption naming the key for anything else.
+Solver parse_solver(const std::string& text);
+
 const char* to_string(metric::Interpolation how);  ///< "cell", "log-euclidean"
 /// Inverse of to_string; throws BadOption naming the key for anything else.
 metric::Interpolation parse_interpolation(const std::string& text);
@@ -68,12 +77,15 @@ struct Options {
   Index max_hexes = 50'000'000;
 
   // --- the relocation (relocate.hpp, Eq. 5–6)
-  /// ω of Eq. 5, in (0, 1].
+  Solver solver = Solver::picard;
+  /// ω of Eq. 5 (the Jacobi solver only), in (0, 1].
   double relax = 0.5;
-  /// Relocation stops when no vertex moved by more than this fraction of its mean
-  /// incident edge length in one iteration.
+  /// Relocation stops when Eq. 5's move of every vertex is within this fraction of its
+  /// mean incident edge length (Picard: the undamped move, i.e. the equilibrium residual;
+  /// Jacobi: the damped move of the last iteration).
   double tolerance = 1e-3;
-  /// Cap on the relocation iterations (0: no relocation).
+  /// Cap on the relocation iterations: Picard's frozen solves, or Jacobi's sweeps (0: no
+  /// relocation).
   int max_iterations = 3000;
   /// How M is looked up at vertices and centroids (Tchon: "interpolated on the
   /// background octree"), for the refinement, the relocation and the statistics.

@@ -11,80 +11,12 @@
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
 #include "hexmesh/build_edges.hpp"
+#include "hexmesh/frozen_springs.hpp"
+#include "hexmesh/quality.hpp"
+#include "hexmesh/spring_system.hpp"
 
 namespace octometric::hexmesh {
 namespace {
-
-// Vertex → vertex adjacency (CSR): the slots of vertex v are [start[v], start[v + 1]),
-// each with the neighbour and the edge's row in the sorted edge list.
-struct Adjacency {
-  std::vector<size_t> start;
-  std::vector<Index> neighbour;
-  std::vector<Index> edge;
-};
-
-// Filling in edge order lists each vertex's neighbours ascending: edges (a, v), a < v,
-// precede edges (v, b) in lexicographic order, each group sorted by the other end.
-Adjacency vertex_adjacency(const Edges& edges, Index vertices) {
-  Adjacency adj;
-  adj.start.assign(size_t(vertices) + 1, 0);
-  const std::ptrdiff_t ne = edges.rows();
-  for (std::ptrdiff_t e = 0; e < ne; ++e) {
-    ++adj.start[size_t(edges(e, 0)) + 1];
-    ++adj.start[size_t(edges(e, 1)) + 1];
-  }
-  for (size_t v = 0; v < size_t(vertices); ++v) adj.start[v + 1] += adj.start[v];
-  adj.neighbour.resize(adj.start.back());
-  adj.edge.resize(adj.start.back());
-  std::vector<size_t> at(adj.start.begin(), adj.start.end() - 1);
-  for (std::ptrdiff_t e = 0; e < ne; ++e)
-    for (int s = 0; s < 2; ++s) {
-      const size_t slot = at[size_t(edges(e, s))]++;
-      adj.neighbour[slot] = edges(e, 1 - s);
-      adj.edge[slot] = Index(e);
-    }
-  return adj;
-}
-
-// Per vertex, 1 on the axes it may move along (0 on the axis of each box face it is on).
-std::vector<std::uint8_t> free_axes_of(const HexMesh& mesh) {
-  const std::ptrdiff_t n = mesh.vertices();
-  std::vector<std::uint8_t> free_axes(static_cast<size_t>(n));
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    std::uint8_t f = 0;
-    for (int a = 0; a < 3; ++a)
-      if (!(mesh.on_box[size_t(i)] & (3u << (2 * a)))) f |= std::uint8_t(1u << a);
-    free_axes[size_t(i)] = f;
-  }
-  return free_axes;
-}
-
-// Edge stiffness k_e = l^M_e / |e| (Tchon Eq. 6 by the trapezoidal rule over
-// `intervals` intervals, M at the ends from `M`, inside from the field), 0 for an edge of
-// zero or non-finite length or metric length. Returns the number of those.
-std::int64_t edge_stiffness(const Edges& edges, const std::vector<Vec3>& x,
-                            const std::vector<metric::Metric>& M, const metric::MetricField& field,
-                            metric::Interpolation how, int intervals,
-                            std::vector<double>& stiffness) {
-  const std::ptrdiff_t ne = edges.rows();
-  std::int64_t degenerate = 0;
-#pragma omp parallel for schedule(static) reduction(+ : degenerate)
-  for (std::ptrdiff_t e = 0; e < ne; ++e) {
-    const Index a = edges(e, 0), b = edges(e, 1);
-    const Vec3 d = x[size_t(b)] - x[size_t(a)];
-    const double length = d.norm();
-    double sum =
-        0.5 * (metric::metric_length(M[size_t(a)], d) + metric::metric_length(M[size_t(b)], d));
-    for (int s = 1; s < intervals; ++s)
-      sum += metric::metric_length(
-          field.metric_at(Vec3(x[size_t(a)] + (double(s) / intervals) * d), how), d);
-    const double k = sum / intervals / length;
-    const bool ok = length > 0 && std::isfinite(k);
-    stiffness[size_t(e)] = ok ? k : 0.0;
-    if (!ok) ++degenerate;
-  }
-  return degenerate;
-}
 
 // The state of the Eq. 5 iteration carried from one step to the next, per vertex: its
 // last move and its own ω, halved whenever its move turns back (a vertex rocking between
@@ -144,12 +76,213 @@ StepResult spring_step(const Adjacency& adj, const std::vector<double>& stiffnes
   return {worst, frozen};
 }
 
+// What both solvers share: the mesh's edges and adjacency, the positions, the held
+// axes, and the metrics and stiffnesses at the current positions.
+struct Springs {
+  const metric::MetricField& field;
+  const Options& options;
+  Edges edges;
+  Adjacency adj;
+  std::vector<Vec3> x;
+  std::vector<std::uint8_t> free_axes;
+  std::vector<metric::Metric> M;
+  std::vector<double> stiffness;
+};
+
+Springs springs_of(const HexMesh& mesh, const metric::MetricField& field, const Options& options) {
+  Springs s{field, options, build_edges(mesh), {}, {}, free_axes_of(mesh), {}, {}};
+  if (s.edges.rows() > std::ptrdiff_t(std::numeric_limits<Index>::max()))
+    throw ResourceLimit("relocate: " + std::to_string(s.edges.rows()) +
+                        " edges do not fit a 32-bit index");
+  const Index nv = mesh.vertices();
+  s.adj = vertex_adjacency(s.edges, nv);
+  s.x.resize(size_t(nv));
+  for (Index i = 0; i < nv; ++i) s.x[size_t(i)] = mesh.V.row(i).transpose();
+  s.M.resize(size_t(nv));
+  s.stiffness.resize(size_t(s.edges.rows()));
+  return s;
+}
+
+// M at the vertices (one batched query) and k_e of Eq. 6 at the current positions.
+void update_stiffness(Springs& s, RelocationReport& report) {
+  Stopwatch query;
+  s.field.metrics_at(std::span<const Vec3>(s.x), std::span<metric::Metric>(s.M),
+                     s.options.interpolation);
+  report.query_seconds += query.seconds();
+  report.metric_queries += std::int64_t(s.x.size());
+  query.restart();
+  const int intervals = s.options.length_intervals;
+  report.degenerate_edges +=
+      edge_stiffness(s.edges, s.x, s.M, s.field, s.options.interpolation, intervals, s.stiffness);
+  if (intervals > 1) {
+    report.query_seconds += query.seconds();
+    report.metric_queries += std::int64_t(s.edges.rows()) * (intervals - 1);
+  }
+}
+
+// Tchon's iteration: Jacobi steps of Eq. 5 until the largest relative move is within
+// the tolerance.
+void jacobi_iterations(Springs& s, RelocationReport& report) {
+  const size_t nv = s.x.size();
+  const double omega = s.options.relax;
+  StepState state{std::vector<Vec3>(nv, Vec3::Zero()), std::vector<double>(nv, omega)};
+  std::vector<Vec3> next(nv);
+  for (int iteration = 0; iteration < s.options.max_iterations; ++iteration) {
+    update_stiffness(s, report);
+    const StepResult step = spring_step(s.adj, s.stiffness, s.free_axes, omega, s.x, state, next);
+    s.x.swap(next);
+    report.frozen_updates += step.frozen;
+    report.vertex_updates += std::int64_t(nv);
+    report.iterations = iteration + 1;
+    report.max_relative_move = step.worst;
+    report.history.push_back(step.worst);
+    if (step.worst <= s.options.tolerance) {
+      report.converged = true;
+      return;
+    }
+  }
+}
+
+// The CG tolerance of each frozen solve, as a fraction of hex.tolerance (the same
+// relative measure), and the CG cap per solve.
+constexpr double kInnerFraction = 0.1;
+constexpr int kMaxLinearIterations = 20000;
+// Halvings of a vertex's step that would fold a hex before the vertex is held in place.
+constexpr int kMaxHalvings = 20;
+// Per-vertex step factors: at most the whole displacement to the frozen solution; at
+// least 2^-20 of it (no floor in practice: a vertex rocking on a kink is bisected onto
+// it, where a floor such as Jacobi's ω / 64 left the largest move stuck at about
+// 0.25 / 64 of an edge on wj-medium).
+constexpr double kMaxFactor = 1.0;
+constexpr double kMinFactor = 1.0 / (1 << 20);
+
+// The positions into mesh.V.
+void put_positions(const std::vector<Vec3>& x, HexMesh& mesh) {
+  for (Index i = 0; i < mesh.vertices(); ++i) mesh.V.row(i) = x[size_t(i)].transpose();
+}
+
+// Per vertex, its last step, its own step factor and the factor's ceiling. A vertex
+// on a kink or jump of the metric has no equilibrium on either side: its solve's
+// displacement turns back at every step. Each turn halves its factor (down to
+// kMinFactor) and lowers its ceiling by 1/√2; while it does not turn, the factor regrows
+// by 1/4 up to the ceiling. A vertex that keeps turning is so bisected onto the kink; one
+// that turned once is slowed only a little.
+struct PicardState {
+  std::vector<Vec3> last_step;
+  std::vector<double> factor, ceiling;
+};
+
+// d_i = f_i (y_i − x_i), each vertex's factor f_i updated as above.
+std::vector<Vec3> damped_displacements(const Springs& s, const std::vector<Vec3>& y,
+                                       PicardState& state) {
+  const std::ptrdiff_t n = std::ptrdiff_t(s.x.size());
+  std::vector<Vec3> d(s.x.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Vec3 full = y[size_t(i)] - s.x[size_t(i)];
+    double& f = state.factor[size_t(i)];
+    double& ceiling = state.ceiling[size_t(i)];
+    if (full.dot(state.last_step[size_t(i)]) < 0) {
+      ceiling = std::max(ceiling * M_SQRT1_2, kMinFactor);
+      f = std::max(f / 2, kMinFactor);
+    } else {
+      f = std::min(ceiling, f * 1.25);
+    }
+    d[size_t(i)] = f * full;
+  }
+  return d;
+}
+
+// Marks the vertices of the hexes valid at the start of the step (scaled Jacobian > 0
+// in `before`) that are not at `trial`; returns how many hexes.
+Index mark_folded(HexMesh& mesh, const std::vector<Vec3>& trial, const std::vector<double>& before,
+                  std::vector<std::uint8_t>& marked) {
+  put_positions(trial, mesh);
+  const std::vector<double> after = min_scaled_jacobians(mesh);
+  std::fill(marked.begin(), marked.end(), 0);
+  Index folded = 0;
+  for (Index h = 0; h < mesh.hexes(); ++h)
+    if (before[size_t(h)] > 0 && !(after[size_t(h)] > 0)) {
+      ++folded;
+      for (int c = 0; c < 8; ++c) marked[size_t(mesh.H(h, c))] = 1;
+    }
+  return folded;
+}
+
+// The step x_i ← x_i + t_i d_i with t_i = 1, halved on the vertices of every hex it would
+// fold, kMaxHalvings times, then 0 there (a hex whose corners do not move is as valid as
+// before): local, so one hard place does not hold the whole grid back. Records the steps
+// taken in `state`; returns the vertices held in place.
+Index fold_free_step(Springs& s, HexMesh& mesh, const std::vector<Vec3>& d, PicardState& state,
+                     RelocationReport& report) {
+  put_positions(s.x, mesh);
+  const std::vector<double> before = min_scaled_jacobians(mesh);
+  const size_t nv = s.x.size();
+  std::vector<double> t(nv, 1.0);
+  std::vector<std::uint8_t> marked(nv, 0);
+  std::vector<Vec3> trial(nv);
+  for (int round = 0;; ++round) {
+    for (size_t i = 0; i < nv; ++i) trial[i] = s.x[i] + t[i] * d[i];
+    if (mark_folded(mesh, trial, before, marked) == 0) break;
+    ++report.step_halvings;
+    for (size_t i = 0; i < nv; ++i)
+      if (marked[i]) t[i] = round < kMaxHalvings ? t[i] / 2 : 0.0;
+  }
+  Index held = 0;
+  for (size_t i = 0; i < nv; ++i) {
+    state.last_step[i] = t[i] * d[i];
+    held += t[i] == 0 && d[i] != Vec3::Zero();
+  }
+  s.x.swap(trial);
+  return held;
+}
+
+// Largest |d_i| / h_i: the damped step before the line search (a step cut short to keep
+// hexes unfolded is not convergence).
+double largest_relative_step(const std::vector<Vec3>& d, const std::vector<double>& h) {
+  double worst = 0;
+  for (size_t i = 0; i < d.size(); ++i)
+    if (h[i] > 0) worst = std::max(worst, d[i].norm() / h[i]);
+  return worst;
+}
+
+// Picard iteration on Eq. 5's fixed point: at the current positions the stiffnesses,
+// the frozen-stiffness systems solved (frozen_springs.hpp), a damped step towards their
+// solution as far as no hex folds; until no vertex moves by more than the tolerance.
+void picard_iterations(Springs& s, HexMesh& mesh, RelocationReport& report) {
+  const size_t nv = s.x.size();
+  PicardState state{std::vector<Vec3>(nv, Vec3::Zero()), std::vector<double>(nv, kMaxFactor),
+                    std::vector<double>(nv, kMaxFactor)};
+  const double inner = kInnerFraction * s.options.tolerance;
+  while (report.iterations < s.options.max_iterations) {
+    update_stiffness(s, report);
+    const std::vector<double> h = mean_edge_lengths(s.adj, s.x);
+    report.equilibrium_residual = equilibrium_residual(s.adj, s.stiffness, s.free_axes, h, s.x);
+    std::vector<Vec3> y = s.x;
+    const FrozenSolveReport solve =
+        solve_frozen_springs(s.adj, s.stiffness, s.free_axes, h, inner, kMaxLinearIterations, y);
+    report.linear_iterations += solve.iterations;
+    const std::vector<Vec3> d = damped_displacements(s, y, state);
+    const Index held = fold_free_step(s, mesh, d, state, report);
+    ++report.iterations;
+    report.vertex_updates += std::int64_t(nv);
+    report.max_relative_move = largest_relative_step(d, h);
+    report.history.push_back(report.max_relative_move);
+    report.held_vertices += held;
+    if (report.max_relative_move <= s.options.tolerance) {
+      report.converged = true;
+      return;
+    }
+  }
+}
+
 }  // namespace
 
 RelocationReport relocate(HexMesh& mesh, const metric::MetricField& field, const Options& options) {
   options.validate();
   Stopwatch total;
   RelocationReport report;
+  report.solver = options.solver;
   const Index nv = mesh.vertices();
   OM_ASSERT(mesh.on_box.size() == size_t(nv), "relocate: on_box must have one entry per vertex");
   OM_ASSERT(mesh.V.allFinite(), "relocate: non-finite vertex coordinates");
@@ -157,53 +290,13 @@ RelocationReport relocate(HexMesh& mesh, const metric::MetricField& field, const
     report.seconds = total.seconds();
     return report;
   }
-
-  const Edges edges = build_edges(mesh);
-  if (edges.rows() > std::ptrdiff_t(std::numeric_limits<Index>::max()))
-    throw ResourceLimit("relocate: " + std::to_string(edges.rows()) +
-                        " edges do not fit a 32-bit index");
-  const Adjacency adj = vertex_adjacency(edges, nv);
+  Springs s = springs_of(mesh, field, options);
   report.setup_seconds = total.seconds();
-
-  const std::ptrdiff_t n = nv, ne = edges.rows();
-  std::vector<Vec3> x(static_cast<size_t>(nv)), next(static_cast<size_t>(nv));
-  for (std::ptrdiff_t i = 0; i < n; ++i) x[size_t(i)] = mesh.V.row(i).transpose();
-  const std::vector<std::uint8_t> free_axes = free_axes_of(mesh);
-  std::vector<metric::Metric> M(static_cast<size_t>(nv));
-  std::vector<double> stiffness(static_cast<size_t>(ne));
-  const double omega = options.relax;
-  StepState state{std::vector<Vec3>(static_cast<size_t>(nv), Vec3::Zero()),
-                  std::vector<double>(static_cast<size_t>(nv), omega)};
-  const int intervals = options.length_intervals;
-  const auto how = options.interpolation;
-
-  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    Stopwatch query;
-    field.metrics_at(std::span<const Vec3>(x), std::span<metric::Metric>(M), how);
-    report.query_seconds += query.seconds();
-    report.metric_queries += nv;
-
-    query.restart();
-    const std::int64_t degenerate = edge_stiffness(edges, x, M, field, how, intervals, stiffness);
-    if (intervals > 1) {
-      report.query_seconds += query.seconds();
-      report.metric_queries += std::int64_t(ne) * (intervals - 1);
-    }
-    report.degenerate_edges += degenerate;
-
-    const StepResult step = spring_step(adj, stiffness, free_axes, omega, x, state, next);
-    x.swap(next);
-    report.frozen_updates += step.frozen;
-    report.vertex_updates += nv;
-    report.iterations = iteration + 1;
-    report.max_relative_move = step.worst;
-    report.history.push_back(step.worst);
-    if (step.worst <= options.tolerance) {
-      report.converged = true;
-      break;
-    }
-  }
-  for (std::ptrdiff_t i = 0; i < n; ++i) mesh.V.row(i) = x[size_t(i)].transpose();
+  if (options.solver == Solver::jacobi)
+    jacobi_iterations(s, report);
+  else
+    picard_iterations(s, mesh, report);
+  for (Index i = 0; i < nv; ++i) mesh.V.row(i) = s.x[size_t(i)].transpose();
   report.seconds = total.seconds();
   return report;
 }

@@ -4,23 +4,29 @@
 // j over the vertices sharing an edge with i, l^M_ij the metric length of Eq. 6 by the
 // trapezoidal rule (metric/tensor.hpp) with M from the field. At equilibrium the metric
 // lengths of each vertex's edges are equidistributed, so vertices gather where M asks
-// for small sizes. Jacobi iteration: every new position is computed from the previous
-// iteration's positions; in parallel and bit-identical for any thread count (each
-// vertex sums its neighbours in ascending id order over a CSR adjacency built once).
+// for small sizes. Two solvers of that fixed point (options.solver), both in parallel and
+// bit-identical for any thread count (each vertex sums its neighbours in ascending id
+// order over a CSR adjacency built once; dot products over fixed chunks):
+//  - picard (default): freeze the k_ij at the current positions, solve the resulting
+//    weighted-Laplacian systems exactly (hexmesh/frozen_springs.hpp: one per axis, by
+//    conjugate gradients), step each vertex towards that solution by its own factor
+//    (halved when its displacement turns back: a vertex on a kink of the metric is
+//    bisected onto it) and only as far as no hex that was valid folds; repeat until no
+//    vertex's step exceeds the tolerance. Tens to a hundred solves where Jacobi needs
+//    thousands of sweeps (doc/hexmesh.md, "Solving Eq. 5").
+//  - jacobi: Tchon's sweep, every new position from the previous iteration's positions.
+//    Where k_ij changes with x_i faster than Eq. 5 at ω can follow, the vertex rocks back
+//    and forth: each vertex has its own ω, halved (down to ω/64) whenever its move turns
+//    back against its previous one and regrown by 1/4 per iteration (up to ω) while it
+//    does not.
 // Vertices on the grid's box faces slide on them (the displacement along a face's axis
 // is zeroed), box-edge vertices slide on their lines, corners stay.
-// Where k_ij changes with x_i faster than Eq. 5 at ω can follow (a vertex between two
-// leaves of very different metrics), the vertex rocks back and forth and the largest
-// move never falls: so each vertex has its own ω, halved (down to ω/64) whenever its move
-// turns back against its previous one and regrown by 1/4 per iteration (up to ω) while
-// it does not — per vertex, so still deterministic and thread-count independent. With
-// it the water-jacket cases converge, where without it they rocked (the iteration counts
-// are in doc/benchmarks.md, "Figures moved from headers").
-// Convergence still needs a graded metric: the ungraded one jumps from h_inf outside to
-// the boundary sizes within one leaf (metric.gradation, doc/metric.md).
-// Per iteration: #V metric queries (+ #E·(length_intervals − 1)), O(#E) arithmetic.
+// Convergence needs a graded metric: the ungraded one jumps from h_inf outside to the
+// boundary sizes within one leaf (metric.gradation, doc/metric.md).
+// Per iteration: #V metric queries (+ #E·(length_intervals − 1)), O(#E) arithmetic
+// (Picard: times the CG iterations of the solve).
 // Memory: about 200 bytes per vertex (positions twice, metrics, adjacency, edge
-// stiffness) for a grid.
+// stiffness) for a grid; Picard adds the CG vectors and step state, about 250 more.
 #include <cstdint>
 #include <vector>
 
@@ -31,14 +37,21 @@
 namespace octometric::hexmesh {
 
 struct RelocationReport {
-  int iterations = 0;            ///< updates of all the vertices done
-  bool converged = false;        ///< the last one moved no vertex by more than tolerance
-  double max_relative_move = 0;  ///< largest Eq. 5 move / (mean |x_j − x_i|) of the last one
-  std::vector<double> history;   ///< max_relative_move of each iteration
-  double seconds = 0;            ///< total, adjacency build included
-  double setup_seconds = 0;      ///< edges and adjacency
-  double query_seconds = 0;      ///< in MetricField queries (the whole edge pass with
-                                 ///< length_intervals > 1, which queries there)
+  Solver solver = Solver::picard;  ///< options.solver
+  int iterations = 0;              ///< updates of all the vertices done (Picard: frozen solves)
+  bool converged = false;          ///< the stopping test below was met
+  /// The largest move / (mean |x_j − x_i|) of the last iteration.
+  double max_relative_move = 0;
+  std::vector<double> history;  ///< max_relative_move of each iteration
+  /// Picard: equilibrium_residual before the last solve (spring_system.hpp).
+  double equilibrium_residual = 0;
+  std::int64_t linear_iterations = 0;  ///< Picard: CG iterations over all solves
+  std::int64_t step_halvings = 0;      ///< Picard: rounds of halving steps that would fold a hex
+  std::int64_t held_vertices = 0;      ///< Picard: vertex steps given up (held) to keep hexes valid
+  double seconds = 0;                  ///< total, adjacency build included
+  double setup_seconds = 0;            ///< edges and adjacency
+  double query_seconds = 0;            ///< in MetricField queries (the whole edge pass with
+                                       ///< length_intervals > 1, which queries there)
   std::int64_t metric_queries = 0;
   std::int64_t vertex_updates = 0;    ///< #V × iterations
   std::int64_t degenerate_edges = 0;  ///< edge evaluations with zero or non-finite length

@@ -92,9 +92,15 @@ void record_refinement(Summary& summary, const hexmesh::RefineReport& r) {
 }
 
 void record_relocation(Summary& summary, const hexmesh::RelocationReport& rel) {
+  summary.set("hex.solver", hexmesh::to_string(rel.solver));
   summary.set("hex.relax_iterations", rel.iterations);
+  summary.set("hex.linear_iterations", rel.linear_iterations);
+  summary.set("hex.step_halvings", rel.step_halvings);
+  summary.set("hex.held_vertices", rel.held_vertices);
+  summary.set("hex.equilibrium_residual", rel.equilibrium_residual);
   summary.set("hex.converged", rel.converged);
   summary.set("hex.max_relative_move", rel.max_relative_move);
+  summary.set("hex.relocation_history", rel.history);
   summary.set("hex.metric_queries", rel.metric_queries);
   summary.set("hex.vertex_updates", rel.vertex_updates);
   summary.set("hex.degenerate_edges", rel.degenerate_edges);
@@ -188,7 +194,8 @@ void HexStage::log() const {
                       decimals(after.min_scaled_jacobian) + " min " +
                       decimals(after.mean_scaled_jacobian) + " mean; metric lengths in range " +
                       percent(after.fraction_in_range) + " (" + percent(before.fraction_in_range) +
-                      " before); " + std::to_string(rel.iterations) + " relaxation iterations" +
+                      " before); " + std::to_string(rel.iterations) + " " +
+                      hexmesh::to_string(rel.solver) + " iterations" +
                       relocation_end(rel, options.max_iterations));
 }
 

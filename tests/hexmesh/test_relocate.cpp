@@ -1,8 +1,10 @@
-// Spring relocation (Tchon Eq. 5–6): a uniform metric leaves a uniform grid in place; a
-// metric asking for small sizes near the plane x = 1/2 pulls the vertices there and
-// equidistributes the metric edge lengths; box vertices stay exactly on their faces;
-// results bit-identical with 1 and 2 threads; convergence and the iteration cap; the
-// degenerate-edge guard; a sphere's metric from the whole pipeline.
+// Spring relocation (Tchon Eq. 5–6), each with both solvers (picard, jacobi): a uniform
+// metric leaves a uniform grid in place; a metric asking for small sizes near the plane
+// x = 1/2 pulls the vertices there and equidistributes the metric edge lengths; box
+// vertices stay exactly on their faces; results bit-identical with 1 and 2 threads;
+// convergence and the iteration cap; the degenerate-edge guard; a sphere's metric from
+// the whole pipeline. Then the two solvers' fixed points agree, and Picard needs a small
+// fraction of Jacobi's iterations.
 #include <omp.h>
 
 #include <algorithm>
@@ -75,6 +77,8 @@ bool on_their_faces(const HexMesh& m) {
 }  // namespace
 
 TEST_CASE("hexmesh: relocate — a uniform metric leaves a uniform grid in place") {
+  const Solver solver = GENERATE(Solver::picard, Solver::jacobi);
+  INFO("solver " << to_string(solver));
   const Index n = 8;
   const Mat3 R = Eigen::AngleAxisd(0.6, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
   const Metric isotropic = Metric::identity_scaled(1.0 / n);
@@ -85,6 +89,7 @@ TEST_CASE("hexmesh: relocate — a uniform metric leaves a uniform grid in place
       HexMesh m = overlay_grid(unit_box(), n);
       const Points before = m.V;
       Options o;
+      o.solver = solver;
       o.interpolation = how;
       const RelocationReport r = relocate(m, field, o);
       const double moved = (m.V - before).cwiseAbs().maxCoeff();
@@ -101,12 +106,15 @@ TEST_CASE("hexmesh: relocate — a uniform metric leaves a uniform grid in place
 }
 
 TEST_CASE("hexmesh: relocate — a fine plane pulls vertices and equidistributes lengths") {
+  const Solver solver = GENERATE(Solver::picard, Solver::jacobi);
+  INFO("solver " << to_string(solver));
   const Index n = 10;
   const auto field = graded_field(n);
   HexMesh m = overlay_grid(unit_box(), n);
   const Points before = m.V;
   const MeshStats s0 = mesh_stats(m, {}, &field);
   Options o;
+  o.solver = solver;
   o.max_iterations = 3000;
   const RelocationReport r = relocate(m, field, o);
   const MeshStats s1 = mesh_stats(m, {}, &field);
@@ -149,6 +157,8 @@ TEST_CASE("hexmesh: relocate — a fine plane pulls vertices and equidistributes
 }
 
 TEST_CASE("hexmesh: relocate — 1 and 2 threads give bit-identical positions") {
+  const Solver solver = GENERATE(Solver::picard, Solver::jacobi);
+  INFO("solver " << to_string(solver));
   const Index n = 9;
   const auto field = field_of(4, [](const Vec3& c) {
     const double h = 0.04 + 0.15 * (c - Vec3(0.3, 0.6, 0.4)).norm();
@@ -158,6 +168,7 @@ TEST_CASE("hexmesh: relocate — 1 and 2 threads give bit-identical positions") 
   const int threads = omp_get_max_threads();
   HexMesh one = overlay_grid(unit_box(), n), two = one;
   Options o;
+  o.solver = solver;
   o.max_iterations = 40;
   o.length_intervals = 2;
   omp_set_num_threads(1);
@@ -175,30 +186,36 @@ TEST_CASE("hexmesh: relocate — 1 and 2 threads give bit-identical positions") 
 }
 
 TEST_CASE("hexmesh: relocate — the cap is respected, 0 iterations changes nothing") {
+  const Solver solver = GENERATE(Solver::picard, Solver::jacobi);
+  INFO("solver " << to_string(solver));
   const auto field = graded_field(10);
   HexMesh m = overlay_grid(unit_box(), 10);
   const Points before = m.V;
   Options o;
+  o.solver = solver;
   o.max_iterations = 0;
   RelocationReport r = relocate(m, field, o);
   CHECK(r.iterations == 0);
   CHECK(m.V == before);
-  o.max_iterations = 7;
+  o.max_iterations = 3;
   r = relocate(m, field, o);
-  CHECK(r.iterations == 7);
+  CHECK(r.iterations == 3);
   CHECK_FALSE(r.converged);
-  CHECK(r.history.size() == 7);
-  CHECK(r.vertex_updates == 7 * m.vertices());
+  CHECK(r.history.size() == 3);
+  CHECK(r.vertex_updates == 3 * m.vertices());
   CHECK(r.history.back() > o.tolerance);
   CHECK(r.history.back() < r.history.front());  // the moves shrink
 }
 
 TEST_CASE("hexmesh: relocate — zero-length edges pull nothing, no NaN") {
+  const Solver solver = GENERATE(Solver::picard, Solver::jacobi);
+  INFO("solver " << to_string(solver));
   const auto field = graded_field(4);
   HexMesh m = overlay_grid(unit_box(), 4);
   const Index v = 1 + 5 * (1 + 5 * 1), w = v + 1;  // interior (1,1,1) onto (2,1,1)
   m.V.row(v) = m.V.row(w);
   Options o;
+  o.solver = solver;
   o.max_iterations = 1;
   const RelocationReport r = relocate(m, field, o);
   CHECK(r.degenerate_edges == 1);
@@ -208,6 +225,8 @@ TEST_CASE("hexmesh: relocate — zero-length edges pull nothing, no NaN") {
 }
 
 TEST_CASE("hexmesh: relocate — a sphere's pipeline metric draws hexes into the solid") {
+  const Solver solver = GENERATE(Solver::picard, Solver::jacobi);
+  INFO("solver " << to_string(solver));
   set_log_quiet(true);
   const auto sphere = shapes::icosphere(1.0, 4);
   // Sizes about 0.15 inside (θ r on the surface, 2r / 13 across): a 12³ grid over the
@@ -224,6 +243,7 @@ TEST_CASE("hexmesh: relocate — a sphere's pipeline metric draws hexes into the
   const auto in0 = interior_hexes(m, bvh);
   const MeshStats s0 = mesh_stats(m, in0.inside, &met.field);
   Options o;
+  o.solver = solver;
   o.max_iterations = 300;
   const RelocationReport r = relocate(m, met.field, o);
   const auto in1 = interior_hexes(m, bvh);
@@ -240,6 +260,60 @@ TEST_CASE("hexmesh: relocate — a sphere's pipeline metric draws hexes into the
   CHECK(s1.inverted == 0);
   CHECK(s1.min_scaled_jacobian > 0.2);
   CHECK(on_their_faces(m));
+}
+
+// Both solvers run far below hex.tolerance on `field` from the same grid: the largest
+// distance between their results, relative to the grid spacing 1/n, and the reports.
+struct TwoSolvers {
+  double largest_gap = 0;
+  RelocationReport picard, jacobi;
+  HexMesh mesh;  ///< Picard's result
+};
+TwoSolvers both_solvers(const metric::MetricField& field, Index n) {
+  TwoSolvers t;
+  HexMesh p = overlay_grid(unit_box(), n), j = p;
+  Options o;
+  o.tolerance = 1e-7;
+  o.max_iterations = 200000;
+  o.solver = Solver::picard;
+  t.picard = relocate(p, field, o);
+  o.solver = Solver::jacobi;
+  t.jacobi = relocate(j, field, o);
+  t.largest_gap = (p.V - j.V).rowwise().norm().maxCoeff() * double(n);
+  t.mesh = std::move(p);
+  return t;
+}
+
+TEST_CASE(
+    "hexmesh: relocate — Picard reaches Jacobi's fixed point in a fraction of the iterations") {
+  const Index n = 10;
+  SECTION("the graded plane") {
+    const TwoSolvers t = both_solvers(graded_field(n), n);
+    WARN("graded plane: picard " << t.picard.iterations << " solves (" << t.picard.linear_iterations
+                                 << " CG), jacobi " << t.jacobi.iterations
+                                 << " sweeps; largest gap " << t.largest_gap << " of a cell");
+    CHECK(t.picard.converged);
+    CHECK(t.jacobi.converged);
+    CHECK(t.largest_gap < 1e-3);
+    CHECK(t.picard.iterations * 20 < t.jacobi.iterations);
+  }
+  SECTION("a rotating anisotropic metric, finest near a point") {
+    const auto field = field_of(4, [](const Vec3& c) {
+      const double h = 0.05 + 0.12 * (c - Vec3(0.3, 0.6, 0.4)).norm();
+      const Mat3 R = Eigen::AngleAxisd(c.x(), Vec3::UnitZ()).toRotationMatrix();
+      return Metric::from_sizes(R, h, 1.5 * h, 0.8 * h);
+    });
+    const TwoSolvers t = both_solvers(field, n);
+    WARN("rotating metric: picard "
+         << t.picard.iterations << " solves (" << t.picard.linear_iterations << " CG), jacobi "
+         << t.jacobi.iterations << " sweeps; largest gap " << t.largest_gap << " of a cell");
+    CHECK(t.picard.converged);
+    CHECK(t.jacobi.converged);
+    CHECK(t.largest_gap < 1e-3);
+    CHECK(t.picard.iterations * 5 < t.jacobi.iterations);
+    CHECK(on_their_faces(t.mesh));
+    CHECK(mesh_stats(t.mesh, {}, &field).inverted == 0);
+  }
 }
 
 TEST_CASE("overlay_grid: cells per axis from the field's line metric lengths") {
