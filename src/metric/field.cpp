@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -15,7 +16,7 @@ namespace octometric::metric {
 namespace {
 
 constexpr char kMagic[8] = {'O', 'M', 'F', 'I', 'E', 'L', 'D', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 1: without provenance, still read
+constexpr std::uint32_t kVersion = 3;  // 1: without provenance, 2: without scale; still read
 constexpr size_t kHeaderBytes = 8 + 4 + 4 + 5 * 8 + 8;
 constexpr size_t kLeafBytes = 16 + 6 * 8;
 
@@ -53,12 +54,13 @@ struct MetricField::Corners {
 
 MetricField::MetricField(octree::Frame frame, octree::LinearOctree tree,
                          std::vector<Metric> metrics, double h_inf,
-                         std::vector<Provenance> provenance)
+                         std::vector<Provenance> provenance, double scale)
     : frame_(frame),
       tree_(std::move(tree)),
       metrics_(std::move(metrics)),
       provenance_(std::move(provenance)),
       h_inf_(h_inf),
+      scale_(scale),
       outside_(Metric::identity_scaled(h_inf)),
       corners_once_(std::make_unique<std::once_flag>()) {
   if (metrics_.size() != size_t(tree_.size()))
@@ -68,6 +70,8 @@ MetricField::MetricField(octree::Frame frame, octree::LinearOctree tree,
   if (provenance_.size() != metrics_.size())
     throw InternalError("MetricField: " + std::to_string(provenance_.size()) +
                         " provenance labels for " + std::to_string(metrics_.size()) + " leaves");
+  if (!(std::isfinite(scale_) && scale_ > 0))
+    throw InternalError("MetricField: scale " + std::to_string(scale_) + " not finite and > 0");
   locator_ = octree::LeafLocator(tree_);
 }
 
@@ -254,6 +258,28 @@ const MetricField::Corners& MetricField::corners() const {
   return *corners_;
 }
 
+// s² M per leaf, and the corner logs (if built) plus 2 ln s · I, so that both
+// interpolations of the copy are s² times this field's.
+MetricField MetricField::scaled_lengths(double s) const {
+  if (!(std::isfinite(s) && s > 0))
+    throw InternalError("MetricField::scaled_lengths: factor " + std::to_string(s));
+  std::vector<Metric> metrics(metrics_.size());
+  const std::ptrdiff_t n = std::ptrdiff_t(metrics_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) metrics[size_t(i)] = metrics_[size_t(i)].scaled(s * s);
+  MetricField out(frame_, tree_, std::move(metrics), h_inf_ / s, provenance_, scale_ * s);
+  out.outside_ = outside_.scaled(s * s);
+  const Corners& mine = corners();
+  auto c = std::make_unique<Corners>();
+  c->ids = mine.ids;
+  c->log = mine.log;
+  const double shift = 2 * std::log(s);
+  for (auto& l : c->log)
+    for (int q = 0; q < 3; ++q) l[size_t(q)] += shift;  // xx, yy, zz: the diagonal
+  std::call_once(*out.corners_once_, [&] { out.corners_ = std::move(c); });
+  return out;
+}
+
 Metric MetricField::metric_at(const Vec3& p, Interpolation how) const {
   std::uint32_t x, y, z;
   if (!frame_.to_index(p, x, y, z)) return outside_;
@@ -314,6 +340,7 @@ void MetricField::save(const std::filesystem::path& path) const {
   for (const auto& m : metrics_)
     for (const double v : m.m) put<double>(buf, v);
   for (const auto p : provenance_) put<std::uint8_t>(buf, std::uint8_t(p));
+  put<double>(buf, scale_);
   put<std::uint64_t>(buf, fnv1a(buf.data(), buf.size()));
   write_file_atomically(
       path, [&](std::ostream& out) { out.write(buf.data(), std::streamsize(buf.size())); });
@@ -328,7 +355,7 @@ MetricField MetricField::load(const std::filesystem::path& path) {
     throw BadInput(name + ": not an octometric metric field (.omf) file");
   size_t at = 8;
   const auto version = get<std::uint32_t>(buf, at);
-  if (version != 1 && version != kVersion)
+  if (version < 1 || version > kVersion)
     throw BadInput(name + ": metric field format version " + std::to_string(version) +
                    " (this build reads version " + std::to_string(kVersion) + ")");
   at += 4;
@@ -338,8 +365,10 @@ MetricField MetricField::load(const std::filesystem::path& path) {
   const double h_inf = get<double>(buf, at);
   const auto n = get<std::uint64_t>(buf, at);
   const size_t leaf_bytes = kLeafBytes + (version >= 2 ? 1 : 0);
-  if (n > (buf.size() - kHeaderBytes - 8) / leaf_bytes ||
-      buf.size() != kHeaderBytes + n * leaf_bytes + 8)
+  const size_t trailer = (version >= 3 ? 8 : 0) + 8;  // the scale, the digest
+  if (buf.size() < kHeaderBytes + trailer ||
+      n > (buf.size() - kHeaderBytes - trailer) / leaf_bytes ||
+      buf.size() != kHeaderBytes + n * leaf_bytes + trailer)
     throw BadInput(name + ": truncated or padded: " + std::to_string(buf.size()) + " bytes for " +
                    std::to_string(n) + " leaves");
   const size_t body = buf.size() - 8;
@@ -367,6 +396,9 @@ MetricField MetricField::load(const std::filesystem::path& path) {
         throw BadInput(name + ": provenance label " + std::to_string(v) + " out of range");
       p = Provenance(v);
     }
+  const double scale = version >= 3 ? get<double>(buf, at) : 1.0;
+  if (!(std::isfinite(scale) && scale > 0))
+    throw BadInput(name + ": scale " + std::to_string(scale) + " not finite and > 0");
   if (!(frame.root_size > 0) || !(h_inf > 0))
     throw BadInput(name + ": invalid frame or size at infinity");
   octree::LinearOctree tree;
@@ -375,7 +407,8 @@ MetricField MetricField::load(const std::filesystem::path& path) {
   } catch (const Error& e) {
     throw BadInput(name + ": the leaves do not form an octree (" + e.what() + ")");
   }
-  return MetricField(frame, std::move(tree), std::move(metrics), h_inf, std::move(provenance));
+  return MetricField(frame, std::move(tree), std::move(metrics), h_inf, std::move(provenance),
+                     scale);
 }
 
 }  // namespace octometric::metric

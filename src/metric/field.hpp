@@ -20,12 +20,17 @@
 //  - batch versions over many points, in parallel;
 //  - points outside the root (or NaN) get I / h_inf².
 //
-// File: "OMFIELD\0", u32 version (2), u32 0, f64 origin x y z, f64 root size, f64 h_inf,
+// scaled_lengths(s) is the field s² M (every metric length × s, every size / s, h_inf
+// too), its scale() the product of the factors applied since the metric stage built it
+// (1 unscaled): hex.target-elements scales the field this way (doc/hexmesh.md).
+//
+// File: "OMFIELD\0", u32 version (3), u32 0, f64 origin x y z, f64 root size, f64 h_inf,
 // u64 leaf count n, n × (u32 x, u32 y, u32 z, u32 level), n × 6 f64 (the packed metric),
-// n × u8 provenance, u64 FNV-1a digest of every preceding byte; little-endian. Version 1
-// (no provenance) is still read, its provenance unknown. load() refuses a wrong magic,
-// an unknown version, a size that does not match n, a digest mismatch or an invalid
-// tree, with BadInput naming the file.
+// n × u8 provenance, f64 scale, u64 FNV-1a digest of every preceding byte; little-endian.
+// Version 2 (no scale) and version 1 (no provenance either) are still read, scale 1 and
+// provenance unknown. load() refuses a wrong magic, an unknown version, a size that
+// does not match n, a digest mismatch, a scale that is not finite and positive or an
+// invalid tree, with BadInput naming the file.
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -46,7 +51,7 @@ class MetricField {
  public:
   /// `provenance`: one per leaf, or empty (all unknown).
   MetricField(octree::Frame frame, octree::LinearOctree tree, std::vector<Metric> metrics,
-              double h_inf, std::vector<Provenance> provenance = {});
+              double h_inf, std::vector<Provenance> provenance = {}, double scale = 1);
   MetricField(MetricField&&) noexcept;
   ~MetricField();
 
@@ -55,6 +60,14 @@ class MetricField {
   const std::vector<Metric>& metrics() const { return metrics_; }
   double h_inf() const { return h_inf_; }
   const std::vector<Provenance>& provenance() const { return provenance_; }
+  /// The factor s of the metric lengths relative to the metric stage's field (1 unless
+  /// scaled_lengths made this field).
+  double scale() const { return scale_; }
+
+  /// A copy with every metric s² M (s > 0; h_inf / s) and scale() × s. Its log-Euclidean
+  /// corner values are these plus 2 ln s · I, so both interpolations answer s² times
+  /// this field's. Throws InternalError for s not finite and positive.
+  MetricField scaled_lengths(double s) const;
 
   Metric metric_at(const Vec3& p, Interpolation how = Interpolation::cell) const;
   double size_at(const Vec3& p, Interpolation how = Interpolation::cell) const;
@@ -76,6 +89,7 @@ class MetricField {
   std::vector<Metric> metrics_;
   std::vector<Provenance> provenance_;  ///< per leaf (unknown when not recorded)
   double h_inf_;
+  double scale_;
   Metric outside_;
   mutable std::unique_ptr<Corners> corners_;
   mutable std::unique_ptr<std::once_flag> corners_once_;

@@ -158,14 +158,14 @@ TEST_CASE("provenance: saved and loaded, a version-1 file loads as unknown") {
   REQUIRE(tree.frame.to_index(p, x, y, z));
   CHECK(loaded.provenance_at(p) == r.provenance[size_t(tree.tree.find_leaf(x, y, z))]);
   CHECK(loaded.provenance_at(Vec3(1e6, 0, 0)) == Provenance::exterior);
-  // The same file as version 1: no labels, digest recomputed.
+  // The same file as version 1: no labels (nor the scale of version 3), digest recomputed.
   std::string bytes;
   {
     std::ifstream in(dir / "f.omf", std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
   const size_t n = size_t(tree.tree.size());
-  std::string v1 = bytes.substr(0, bytes.size() - 8 - n);
+  std::string v1 = bytes.substr(0, bytes.size() - 16 - n);
   const std::uint32_t one = 1;
   std::memcpy(v1.data() + 8, &one, 4);
   const std::uint64_t digest = fnv1a(v1.data(), v1.size());
@@ -179,7 +179,7 @@ TEST_CASE("provenance: saved and loaded, a version-1 file loads as unknown") {
   CHECK(count(old.provenance(), Provenance::unknown) == Index(n));
   // A label out of range is refused.
   std::string bad = bytes;
-  bad[bytes.size() - 9] = char(100);
+  bad[bytes.size() - 17] = char(100);  // the last label, before the scale and the digest
   const std::uint64_t d2 = fnv1a(bad.data(), bad.size() - 8);
   std::memcpy(bad.data() + bad.size() - 8, &d2, 8);
   {
