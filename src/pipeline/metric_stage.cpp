@@ -1,6 +1,7 @@
 #include "pipeline/metric_stage.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/log.hpp"
@@ -42,6 +43,7 @@ MetricStage run_metric_stage(const SurfaceStage& surface, const OctreeStage& oct
                                         report.h_inf, std::move(provenance)),
                     report, options.metric};
   size_range(stage, stage.field.metrics(), octree.octree);
+  stage.predicted = metric::predicted_elements(stage.field, bvh);
   stage.seconds = watch.seconds();
   return stage;
 }
@@ -62,6 +64,8 @@ void MetricStage::record(Summary& summary) const {
   summary.set("metric.graded", report.graded);
   summary.set("metric.solver_iterations", report.solve.iterations);
   summary.set("metric.solver_residual", report.solve.residual);
+  summary.set("metric.predicted_hexes", predicted.count);
+  summary.set("timing.metric_predicted_s", predicted.seconds);
   summary.set("timing.metric_boundary_s", report.boundary_s);
   summary.set("timing.metric_diffusion_s", report.diffusion_s);
   summary.set("timing.metric_gradation_s", report.gradation_s);
@@ -72,7 +76,9 @@ void MetricStage::log() const {
   log_line("metric", "sizes " + std::to_string(h_min) + " .. " + std::to_string(h_max) +
                          " in the solid, anisotropy up to " + std::to_string(max_anisotropy) +
                          ", " + std::to_string(report.spd_violations + not_spd) +
-                         " SPD violations (" + metric::to_string(options.diffusion) + ")");
+                         " SPD violations (" + metric::to_string(options.diffusion) +
+                         "); predicts " + std::to_string(std::llround(predicted.count)) +
+                         " hexes (the integral of sqrt(det M) over the solid)");
 }
 
 }  // namespace octometric::pipeline
