@@ -5,7 +5,7 @@
 namespace octometric::app {
 namespace {
 
-// How many cells the overlay grid has: given, or from the field.
+// How many cells the overlay grid has: given, or from the field (and a budget).
 void add_hex_grid_options(po::options_description& d, hexmesh::Options& o) {
   d.add_options()("hex.grid", value_of(o.grid),
                   "N of the N x N x N overlay grid over the padded bounding box (0: not set; "
@@ -15,6 +15,11 @@ void add_hex_grid_options(po::options_description& d, hexmesh::Options& o) {
                   "lines through the solid's box");
   d.add_options()("hex.grid-quantile", value_of(o.grid_quantile),
                   "quantile of the lines' metric lengths for hex.grid-from-field, in (0, 1]");
+  d.add_options()("hex.target-elements", value_of(o.target_elements),
+                  "about N hexes inside the solid (0: off): the field is scaled (M <- s^2 M) to "
+                  "predict N and the grid it sizes is corrected to N; acts through the "
+                  "field-sized grid (implied when hex.grid is not set) or hex.refine, so not "
+                  "with a fixed hex.grid alone");
 }
 
 // Where the grid starts when refining, and the box it covers.

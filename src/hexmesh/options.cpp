@@ -43,6 +43,11 @@ void Options::validate() const {
     throw BadOption("--hex.grid-from-field: not with --hex.grid " + std::to_string(grid) +
                     " (one or the other)");
   if (!(grid_quantile > 0 && grid_quantile <= 1)) bad("grid-quantile", grid_quantile, "in (0, 1]");
+  if (target_elements < 0) bad("target-elements", target_elements, "0 (off) or >= 1");
+  if (target_elements > 0 && grid > 0 && refine == 0)
+    throw BadOption("--hex.target-elements: not with a fixed --hex.grid " + std::to_string(grid) +
+                    " (the grid would not change; drop --hex.grid to size it from the field, or "
+                    "add --hex.refine)");
   const Index n = grid_cells();
   if (!(std::isfinite(margin) && margin >= 0 && 2 * margin < double(n)))
     bad("margin", margin, ">= 0 and below half the grid (" + std::to_string(n) + " cells)");

@@ -46,6 +46,13 @@ struct Options {
   /// N of the starting grid when refining (refine > 0) with grid = 0 (the paper's
   /// dinosaur: 5 × 5 × 5, refined, diced, relocated).
   Index coarse_grid = 5;
+  /// About this many hexes inside the solid (0: off). The field is scaled, M ← s² M, before
+  /// the stage meshes it: s = (target / N*)^(1/3), N* = ∫ sqrt(det M) the hexes it predicts
+  /// (metric/predicted_elements.hpp), then, when the grid is sized by the field, corrected
+  /// until the grid's estimated inside count is the target (budget_scale, budget.hpp). It
+  /// acts through the field-sized grid and the refinement: with grid = 0 and refine = 0 it
+  /// implies grid_from_field; with a fixed grid it needs refine > 0 (validate()).
+  Index target_elements = 0;
   /// Padding of the bounding box on every side, in grid cells: the solid spans
   /// N − 2·margin cells per axis. 1 keeps the surface strictly inside with one layer of
   /// outside hexes and keeps a box-shaped solid's faces half a cell from every centroid.
@@ -85,8 +92,16 @@ struct Options {
   // --- the interior
   InsideTest inside = InsideTest::centroid;
 
-  /// The hex stage was asked for (grid or refine set): `octometric run` goes on to it.
-  bool requested() const { return grid > 0 || grid_from_field || refine > 0; }
+  /// The hex stage was asked for (grid, grid_from_field, refine or target_elements set):
+  /// `octometric run` goes on to it.
+  bool requested() const {
+    return grid > 0 || grid_from_field || refine > 0 || target_elements > 0;
+  }
+  /// The grid's cells per axis come from the field: grid_from_field, or target_elements
+  /// without a fixed grid (never when refining, which starts from a fixed grid).
+  bool grid_sized_by_field() const {
+    return refine == 0 && (grid_from_field || (target_elements > 0 && grid == 0));
+  }
   /// N of the grid the stage starts from: grid if set, else coarse_grid when refining,
   /// else kDefaultGrid.
   Index grid_cells() const { return grid > 0 ? grid : refine > 0 ? coarse_grid : kDefaultGrid; }

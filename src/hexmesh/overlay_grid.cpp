@@ -16,6 +16,45 @@ bool finite(const Box3& b) {
   return b.min.allFinite() && b.max.allFinite();
 }
 
+// The metric lengths of the lines along axis a through `solid` on a lines × lines lattice
+// of the other two axes (walked leaf by leaf: exact for the cell-constant metric).
+std::vector<double> line_lengths(const metric::MetricField& field, const Box3& solid, int a,
+                                 Index lines) {
+  const auto& frame = field.frame();
+  const auto& tree = field.tree();
+  const double unit = frame.unit();
+  const int b = (a + 1) % 3, c = (a + 2) % 3;
+  std::vector<double> length(size_t(lines) * size_t(lines), 0.0);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(length.size()); ++q) {
+    Vec3 p = solid.min;
+    p[b] += solid.extent()[b] * (double(q % lines) + 0.5) / double(lines);
+    p[c] += solid.extent()[c] * (double(q / lines) + 0.5) / double(lines);
+    // Walked in index space: the leaf at integer coordinate x along a, then on from its
+    // far face, so no rounding can stall the walk. The solid lies inside the root.
+    p[a] = solid.min[a];
+    std::uint32_t ix[3];
+    double sum = 0;
+    if (frame.to_index(p, ix[0], ix[1], ix[2])) {
+      const double end = solid.max[a];
+      double t = solid.min[a];
+      while (t < end) {
+        const Index leaf = tree.find_leaf(ix[0], ix[1], ix[2]);
+        const octree::Octant& o = tree.leaf(leaf);
+        const std::uint32_t lo[3] = {o.x, o.y, o.z};
+        const std::uint64_t next = std::uint64_t(lo[a]) + o.length();
+        const double far = std::min(end, frame.origin[a] + double(next) * unit);
+        sum += std::sqrt(field.metrics()[size_t(leaf)].m[size_t(a)]) * (far - t);
+        if (next >= octree::kRootLength) break;
+        ix[a] = std::uint32_t(next);
+        t = far;
+      }
+    }
+    length[size_t(q)] = sum;
+  }
+  return length;
+}
+
 }  // namespace
 
 HexMesh overlay_grid(const Box3& box, Index nx, Index ny, Index nz) {
@@ -100,51 +139,30 @@ Box3 padded_box(const Box3& solid, const std::array<Index, 3>& n, double margin_
   return b;
 }
 
-std::array<Index, 3> grid_cells_from_field(const metric::MetricField& field, const Box3& solid,
-                                           double quantile, double margin_cells, Index max_cells,
-                                           Index lines) {
+std::array<double, 3> grid_line_lengths(const metric::MetricField& field, const Box3& solid,
+                                        double quantile, Index lines) {
   if (!(quantile >= 0 && quantile <= 1))
     throw BadOption("overlay grid: quantile " + std::to_string(quantile) + " not in [0, 1]");
   if (solid.empty() || !finite(solid))
     throw BadInput("overlay grid: the box is empty or not finite");
-  const auto& frame = field.frame();
-  const auto& tree = field.tree();
-  const double unit = frame.unit();
+  std::array<double, 3> out{};
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> length = line_lengths(field, solid, a, lines);
+    std::sort(length.begin(), length.end());
+    out[size_t(a)] = length[std::min(length.size() - 1, size_t(quantile * double(length.size())))];
+  }
+  return out;
+}
+
+std::array<Index, 3> grid_cells_from_field(const metric::MetricField& field, const Box3& solid,
+                                           double quantile, double margin_cells, Index max_cells,
+                                           Index lines) {
+  const std::array<double, 3> l = grid_line_lengths(field, solid, quantile, lines);
   const Index low = Index(std::ceil(2 * margin_cells)) + 2;
   std::array<Index, 3> out{};
   for (int a = 0; a < 3; ++a) {
-    const int b = (a + 1) % 3, c = (a + 2) % 3;
-    std::vector<double> length(size_t(lines) * size_t(lines), 0.0);
-#pragma omp parallel for schedule(dynamic, 16)
-    for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(length.size()); ++q) {
-      Vec3 p = solid.min;
-      p[b] += solid.extent()[b] * (double(q % lines) + 0.5) / double(lines);
-      p[c] += solid.extent()[c] * (double(q / lines) + 0.5) / double(lines);
-      // Walked in index space: the leaf at integer coordinate x along a, then on from its
-      // far face, so no rounding can stall the walk. The solid lies inside the root.
-      p[a] = solid.min[a];
-      std::uint32_t ix[3];
-      double sum = 0;
-      if (frame.to_index(p, ix[0], ix[1], ix[2])) {
-        const double end = solid.max[a];
-        double t = solid.min[a];
-        while (t < end) {
-          const Index leaf = tree.find_leaf(ix[0], ix[1], ix[2]);
-          const octree::Octant& o = tree.leaf(leaf);
-          const std::uint32_t lo[3] = {o.x, o.y, o.z};
-          const std::uint64_t next = std::uint64_t(lo[a]) + o.length();
-          const double far = std::min(end, frame.origin[a] + double(next) * unit);
-          sum += std::sqrt(field.metrics()[size_t(leaf)].m[size_t(a)]) * (far - t);
-          if (next >= octree::kRootLength) break;
-          ix[a] = std::uint32_t(next);
-          t = far;
-        }
-      }
-      length[size_t(q)] = sum;
-    }
-    std::sort(length.begin(), length.end());
-    const double l = length[std::min(length.size() - 1, size_t(quantile * double(length.size())))];
-    const double n = std::ceil(l * (1 - 1e-12)) + 2 * margin_cells;  // not up for rounding
+    const double n =
+        std::ceil(l[size_t(a)] * (1 - 1e-12)) + 2 * margin_cells;  // not up for rounding
     out[size_t(a)] = Index(std::clamp(n, double(low), double(std::max(low, max_cells))));
   }
   return out;

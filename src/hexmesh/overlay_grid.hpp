@@ -37,4 +37,9 @@ std::array<Index, 3> grid_cells_from_field(const metric::MetricField& field, con
                                            double quantile, double margin_cells, Index max_cells,
                                            Index lines = 64);
 
+/// The quantile of the lines' metric lengths along each axis that grid_cells_from_field
+/// rounds up (before the margin and the clamp). Throws as grid_cells_from_field.
+std::array<double, 3> grid_line_lengths(const metric::MetricField& field, const Box3& solid,
+                                        double quantile, Index lines = 64);
+
 }  // namespace octometric::hexmesh
