@@ -119,12 +119,15 @@ void run_command(const std::filesystem::path& input, const std::filesystem::path
                        [exports](OutputDirectory& out, const PipelineRun& run, Summary& summary) {
                          const auto& octree = run.octree->octree;
                          const auto& skeleton = run.skeleton->skeleton;
-                         run.field().save(out.file("field.omf"));
-                         write_metric_vtu(out.file("metric.vtu"), octree, skeleton, run.field());
+                         // The field the hex stage meshed (scaled for hex.target-elements,
+                         // its scale recorded in the file).
+                         const auto& field = run.hex_field();
+                         field.save(out.file("field.omf"));
+                         write_metric_vtu(out.file("metric.vtu"), octree, skeleton, field);
                          write_surface_vtp(out.file("surface.vtp"), *run.surface);
                          write_skeleton_vtu(out.file("skeleton.vtu"), octree, skeleton);
                          if (run.hex) write_hex_outputs(out, *run.hex);
-                         if (exports) export_into(run.field(), out, *exports, summary);
+                         if (exports) export_into(field, out, *exports, summary);
                        });
 }
 

@@ -1,11 +1,15 @@
 #include "pipeline/driver.hpp"
 
+#include <cmath>
+
 #include "core/assert.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/option_error.hpp"
 #include "core/stopwatch.hpp"
+#include "hexmesh/budget.hpp"
 #include "io/read_surface.hpp"
+#include "metric/predicted_elements.hpp"
 
 namespace octometric::pipeline {
 namespace {
@@ -66,6 +70,83 @@ void check_inside_field(const PipelineRun& run, const std::filesystem::path& fie
                    field_path.string() + ": not the surface the field was built from");
 }
 
+constexpr double kBudgetTolerance = 0.05;  // inside / target within 5 %: no further pass
+constexpr int kBudgetPasses = 3;           // hex stages at most for a target
+
+// `to` takes `from`'s field, `from` left empty (a MetricField moves, it is not assigned).
+void move_field(std::optional<metric::MetricField>& to, std::optional<metric::MetricField>& from) {
+  to.reset();
+  if (from) to.emplace(std::move(*from));
+  from.reset();
+}
+
+// The hex stage on the field scaled by s (s² M in run.scaled_field unless s = 1).
+HexStage hex_stage_at(PipelineRun& run, double s, const spatial::TriangleBVH& bvh,
+                      const Box3& solid, const PipelineOptions& options, HexBudget budget) {
+  run.scaled_field.reset();
+  if (s != 1) run.scaled_field.emplace(run.field().scaled_lengths(s));
+  budget.predicted *= s * s * s;
+  budget.scale = s;
+  return run_hex_stage(run.hex_field(), bvh, solid, options, budget);
+}
+
+// With hex.target-elements: budget_scale's first guess, then up to kBudgetPasses hex
+// stages, each rescaling the last by (target / inside)^(1/3) (the inside count goes as
+// s³: the grid's cells per axis and the metric lengths both scale by s), until one is
+// within kBudgetTolerance; the closest pass is kept (its field in run.scaled_field).
+HexStage budgeted_hex_stage(PipelineRun& run, const metric::PredictedElements& predicted,
+                            const spatial::TriangleBVH& bvh, const Box3& solid,
+                            const PipelineOptions& options, const Stopwatch& watch) {
+  const double target = double(options.hex.target_elements);
+  if (!(predicted.count > 0))
+    throw BadInput(run.source + ": --hex.target-elements: the field predicts no hexes inside " +
+                   "the solid (is the surface closed?)");
+  const hexmesh::BudgetScale first =
+      hexmesh::budget_scale(run.field(), solid, predicted, options.hex);
+  HexBudget budget;
+  budget.predicted = predicted.count;
+  std::optional<HexStage> best;
+  std::optional<metric::MetricField> best_field;
+  double s = first.scale;
+  for (int pass = 0; pass < kBudgetPasses; ++pass) {
+    HexStage stage = hex_stage_at(run, s, bvh, solid, options, budget);
+    const double inside = double(stage.after.hexes);
+    budget.scales.push_back(s);
+    budget.inside.push_back(stage.after.hexes);
+    log_line("hex", "budget pass " + std::to_string(pass + 1) + ": field scaled by " +
+                        std::to_string(s) + ", " + std::to_string(stage.after.hexes) +
+                        " inside for the target " + std::to_string(options.hex.target_elements));
+    if (!best || std::abs(std::log(inside / target)) <
+                     std::abs(std::log(double(best->after.hexes) / target))) {
+      best.emplace(std::move(stage));
+      move_field(best_field, run.scaled_field);
+    }
+    if (std::abs(inside / target - 1) <= kBudgetTolerance) break;
+    s *= inside > 0 ? std::cbrt(target / inside) : 2.0;
+  }
+  move_field(run.scaled_field, best_field);
+  best->budget.scales = budget.scales;
+  best->budget.inside = budget.inside;
+  best->budget.seconds = watch.seconds() - best->seconds;
+  return std::move(*best);
+}
+
+// The hex stage, after N* (the metric stage's, or computed on a saved field: it needs the
+// solid, the BVH) and, with hex.target-elements, on the field scaled to the budget.
+HexStage hex_stage_of(PipelineRun& run, const PipelineOptions& options, Summary& summary) {
+  const auto& bvh = bvh_of(run, summary);
+  const Box3 solid = bounding_box(run.surface->surface.mesh.V);
+  const Stopwatch watch;
+  const metric::PredictedElements predicted =
+      run.metric ? run.metric->predicted : metric::predicted_elements(run.field(), bvh);
+  if (options.hex.target_elements > 0)
+    return budgeted_hex_stage(run, predicted, bvh, solid, options, watch);
+  HexBudget budget;
+  budget.predicted = predicted.count;
+  budget.seconds = watch.seconds();
+  return run_hex_stage(run.field(), bvh, solid, options, budget);
+}
+
 }  // namespace
 
 std::string_view to_string(Stage stage) {
@@ -79,6 +160,10 @@ std::string_view to_string(Stage stage) {
 const metric::MetricField& PipelineRun::field() const {
   OM_ASSERT(metric || saved_field, "no field: neither the metric stage nor a saved field");
   return metric ? metric->field : *saved_field;
+}
+
+const metric::MetricField& PipelineRun::hex_field() const {
+  return scaled_field ? *scaled_field : field();
 }
 
 PipelineRun run_pipeline(const surface::TriangleMesh& input, const std::string& source, Stage last,
@@ -112,11 +197,8 @@ void continue_pipeline(PipelineRun& run, Stage last, const PipelineOptions& opti
   const bool consumer = last == Stage::hex || last == Stage::tet;
   if (!(consumer && run.saved_field))
     run_field_stages(run, consumer ? Stage::metric : last, options, summary);
-  if (last == Stage::hex && !run.hex) {
-    const auto& bvh = bvh_of(run, summary);
-    const Box3 solid = bounding_box(run.surface->surface.mesh.V);
-    report(run.hex.emplace(run_hex_stage(run.field(), bvh, solid, options)), summary);
-  }
+  if (last == Stage::hex && !run.hex)
+    report(run.hex.emplace(hex_stage_of(run, options, summary)), summary);
   if (last == Stage::tet && !run.tet) report(run.tet.emplace(tet_stage_of(run, options)), summary);
 }
 

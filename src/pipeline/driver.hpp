@@ -8,7 +8,9 @@
 // Each stage is a function that computes (run_<stage>_stage) and a result that records
 // its figures into the summary (record) and prints its progress line (log); the driver
 // calls the three in turn. The consumers of a field (hex, tet) also run on a saved field
-// (run_on_saved_field), with the surface stage only.
+// (run_on_saved_field), with the surface stage only. Before the hex stage the driver
+// finds the hexes the field predicts (the metric stage's N*, or computed on a saved
+// field) and, with hex.target-elements, scales the field to the budget (HexBudget).
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -45,11 +47,15 @@ struct PipelineRun {
   std::optional<SizingStage> sizing;
   std::optional<MetricStage> metric;
   std::optional<metric::MetricField> saved_field;  ///< a field loaded from a file instead
+  /// The field the hex stage meshed when hex.target-elements scaled it (scale() recorded).
+  std::optional<metric::MetricField> scaled_field;
   std::optional<HexStage> hex;
   std::optional<TetStage> tet;
 
   /// The metric stage's field, or the saved one. Precondition: one of them is there.
   const metric::MetricField& field() const;
+  /// The field the hex stage meshed: scaled_field if set, else field().
+  const metric::MetricField& hex_field() const;
 };
 
 /// Validates `options`, then runs the surface stage on `input` and every stage after it up

@@ -1,6 +1,7 @@
 #include "pipeline/hex_stage.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -21,7 +22,7 @@ void make_grid(HexStage& stage, const metric::MetricField& field, const Box3& so
   const Stopwatch watch;
   const Index n = o.grid_cells();
   stage.cells = {n, n, n};
-  if (o.grid_from_field && o.refine == 0)
+  if (o.grid_sized_by_field())
     stage.cells =
         hexmesh::grid_cells_from_field(field, solid, o.grid_quantile, o.margin, hexmesh::kMaxGrid);
   const auto& c = stage.cells;
@@ -101,6 +102,29 @@ void record_relocation(Summary& summary, const hexmesh::RelocationReport& rel) {
   summary.set("hex.frozen_updates", rel.frozen_updates);
 }
 
+// N* of the meshed field, the inside hexes against it and against the target.
+void record_budget(Summary& summary, const HexBudget& b, Index target, Index inside) {
+  summary.set("hex.predicted_hexes", b.predicted);
+  summary.set("hex.inside_to_predicted", b.predicted > 0 ? double(inside) / b.predicted : 0.0);
+  summary.set("hex.target_elements", target);
+  summary.set("hex.field_scale", b.scale);
+  if (target == 0) return;
+  summary.set("hex.inside_to_target", double(inside) / double(target));
+  summary.set("hex.budget_passes", Index(b.scales.size()));
+  summary.set("hex.budget_scales", b.scales);
+  summary.set("hex.budget_inside", b.inside);
+}
+
+// The inside count against N* (and the target), for the progress line.
+std::string budget_text(const HexBudget& b, Index target, Index inside) {
+  std::string s = "; " + decimals(b.predicted > 0 ? double(inside) / b.predicted : 0.0) +
+                  " x the " + std::to_string(std::llround(b.predicted)) + " predicted";
+  if (target > 0)
+    s += ", " + decimals(double(inside) / double(target)) + " x the target " +
+         std::to_string(target) + " (field scaled by " + decimals(b.scale) + ")";
+  return s;
+}
+
 void log_refinement(Index n, const hexmesh::RefineReport& r) {
   log_line("hex", std::to_string(n) + "^3 grid refined: " + std::to_string(r.hexes_before) +
                       " -> " + std::to_string(r.hexes_after) + " hexes (" +
@@ -120,11 +144,12 @@ std::string relocation_end(const hexmesh::RelocationReport& rel, int max_iterati
 }  // namespace
 
 HexStage run_hex_stage(const metric::MetricField& field, const spatial::TriangleBVH& bvh,
-                       const Box3& solid, const PipelineOptions& options) {
+                       const Box3& solid, const PipelineOptions& options, const HexBudget& budget) {
   options.hex.validate();
   const Stopwatch watch;
   HexStage stage;
   stage.options = options.hex;
+  stage.budget = budget;
   make_grid(stage, field, solid);
   if (stage.options.refine > 0) {
     const Stopwatch clock;
@@ -150,7 +175,7 @@ void HexStage::record(Summary& summary) const {
   const auto& o = options;
   summary.set("hex.grid", cells[0] == cells[1] && cells[1] == cells[2] ? cells[0] : Index(0));
   summary.set("hex.grid_cells", std::vector<Index>(cells.begin(), cells.end()));
-  summary.set("hex.grid_from_field", o.grid_from_field);
+  summary.set("hex.grid_from_field", o.grid_sized_by_field());
   summary.set("hex.grid_vertices", grid_vertices);
   summary.set("hex.grid_elements", grid_hexes);
   summary.set("hex.margin", o.margin);
@@ -171,11 +196,13 @@ void HexStage::record(Summary& summary) const {
   record_stats(summary, "_before", before);
   summary.set("hex.relax", o.relax);
   record_relocation(summary, relocation);
+  record_budget(summary, budget, o.target_elements, after.hexes);
   summary.set("timing.hex_grid_s", grid_s);
   summary.set("timing.hex_refine_s", refine_s);
   summary.set("timing.hex_relocate_s", relocation.seconds);
   summary.set("timing.hex_inside_s", inside_s);
   summary.set("timing.hex_stats_s", stats_s);
+  summary.set("timing.hex_budget_s", budget.seconds);
   summary.set("timing.hex_s", seconds);
   summary.set("memory.hex_peak_rss_mb", peak_rss_mb);
 }
@@ -183,7 +210,8 @@ void HexStage::record(Summary& summary) const {
 void HexStage::log() const {
   const auto& rel = relocation;
   log_line("hex", std::to_string(mesh.hexes()) + " hexes, " + std::to_string(after.hexes) +
-                      " inside (" + std::to_string(before.hexes) + " before relocation), " +
+                      " inside (" + std::to_string(before.hexes) + " before relocation" +
+                      budget_text(budget, options.target_elements, after.hexes) + "), " +
                       std::to_string(after.inverted) + " inverted inside, scaled Jacobian " +
                       decimals(after.min_scaled_jacobian) + " min " +
                       decimals(after.mean_scaled_jacobian) + " mean; metric lengths in range " +

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "metric/field.hpp"
 #include "shapes/shapes.hpp"
 #include "surface/read_stl.hpp"
 
@@ -231,6 +232,11 @@ TEST_CASE("hex refuses bad options and bad input with one line and leaves nothin
       {"hex " + field + surface + " --out " + quote(out) + " --hex.refine 1 --hex.max-hexes 500", 4,
        "--hex.max-hexes"},
       {"run " + quote(run.stl) + " --out " + quote(out) + " --hex.grid 801", 2, "--hex.grid"},
+      {"hex " + field + surface + " --out " + quote(out) + " --hex.target-elements -5", 2,
+       "--hex.target-elements = -5"},
+      {"run " + quote(run.stl) + " --out " + quote(out) +
+           " --hex.grid 20 --hex.target-elements 900",
+       2, "--hex.target-elements: not with a fixed --hex.grid 20"},
   };
   for (const auto& c : cases) {
     const auto r = run_cli(c.args + " --quiet");
@@ -245,4 +251,59 @@ TEST_CASE("hex refuses bad options and bad input with one line and leaves nothin
   CHECK(help.out.find("--surface") != std::string::npos);
   CHECK(help.out.find("--hex.refine-threshold") != std::string::npos);
   CHECK(run_cli("--help").out.find("hex FIELD.omf --surface INPUT") != std::string::npos);
+}
+
+TEST_CASE("run and hex --hex.target-elements land the inside hexes near the target") {
+  const TorusRun& run = torus_run();
+  REQUIRE(run.result.exit_code == 0);
+  const Index target = 3000;
+  const auto dir = run.t / "budget";
+  // No grid given: target-elements implies the field-sized grid.
+  const auto r = run_cli("run " + quote(run.stl) + " --out " + quote(dir) +
+                         " --metric.gradation 0.3 --hex.max-iterations 200 --hex.target-elements " +
+                         std::to_string(target));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("x the target 3000") != std::string::npos);
+  const auto s = read_summary(dir);
+  const auto& h = s["hex"];
+  const double predicted = s["metric"]["predicted_hexes"].get<double>();
+  CHECK(predicted > 0);
+  CHECK(h["grid_from_field"] == true);
+  CHECK(h["target_elements"] == target);
+  const double scale = h["field_scale"].get<double>();
+  CHECK(h["predicted_hexes"].get<double>() ==
+        Approx(predicted * scale * scale * scale).epsilon(1e-12));
+  const double inside = h["elements_inside"].get<double>();
+  CHECK(inside / double(target) == Approx(1).margin(0.25));
+  CHECK(h["inside_to_target"].get<double>() == Approx(inside / double(target)));
+  CHECK(h["inside_to_predicted"].get<double>() ==
+        Approx(inside / h["predicted_hexes"].get<double>()));
+  CHECK(h["budget_passes"].get<int>() >= 1);
+  CHECK(h["budget_passes"].get<int>() <= 3);
+  CHECK(h["budget_inside"].back().get<double>() > 0);
+  // field.omf is the field the hex stage meshed: its scale recorded.
+  const auto field = metric::MetricField::load(dir / "field.omf");
+  CHECK(field.scale() == scale);
+  // The hex command on the saved (scaled) field, with the target again: it computes N*
+  // from the field and the surface, and lands as near; without a target it records the
+  // same N* as the run's hex stage.
+  const auto again = run.t / "budget-hex";
+  const auto rh = run_cli(
+      "hex " + quote(dir / "field.omf") + " --surface " + quote(run.stl) + " --out " +
+      quote(again) + " --hex.max-iterations 200 --hex.target-elements " + std::to_string(target));
+  INFO(rh.err);
+  REQUIRE(rh.exit_code == 0);
+  const auto sh = read_summary(again);
+  CHECK(sh["hex"]["elements_inside"].get<double>() / double(target) == Approx(1).margin(0.25));
+  CHECK(sh["hex"]["field_scale"].get<double>() == Approx(1).margin(0.2));
+  const auto plain = run.t / "budget-plain";
+  const auto rp =
+      run_cli("hex " + quote(dir / "field.omf") + " --surface " + quote(run.stl) + " --out " +
+              quote(plain) + " --hex.grid-from-field --hex.max-iterations 0");
+  REQUIRE(rp.exit_code == 0);
+  const auto sp = read_summary(plain);
+  CHECK(sp["hex"]["predicted_hexes"].get<double>() ==
+        Approx(h["predicted_hexes"].get<double>()).epsilon(1e-9));
+  CHECK(sp["hex"]["field_scale"] == 1);
 }

@@ -110,7 +110,16 @@ TEST_CASE("driver: the hex stage on a saved field is the hex stage of the run th
   CHECK_FALSE(again.metric);
   REQUIRE(again.hex);
   CHECK(again.hex->mesh.V == run.hex->mesh.V);
-  CHECK(saved.at("hex") == whole.at("hex"));
+  // N* is the metric stage's in the run, computed on the surface read back from the STL
+  // file (single precision) on the saved field: the same to rounding.
+  auto saved_hex = saved.at("hex"), whole_hex = whole.at("hex");
+  CHECK(saved_hex["predicted_hexes"].get<double>() ==
+        Approx(whole_hex["predicted_hexes"].get<double>()).epsilon(1e-5));
+  for (const char* key : {"predicted_hexes", "inside_to_predicted"}) {
+    saved_hex.erase(key);
+    whole_hex.erase(key);
+  }
+  CHECK(saved_hex == whole_hex);
   CHECK(saved.at("field") == (dir / "field.omf").string());
 
   // A surface outside the field's octree is not the one the field was built from.
