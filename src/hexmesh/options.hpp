@@ -93,7 +93,7 @@ struct Options {
   double tolerance = 1e-3;
   /// Cap on the relocation iterations: Picard's frozen solves, or Jacobi's sweeps (0: no
   /// relocation).
-  int max_iterations = 3000;
+  int max_iterations = 500;
   /// How M is looked up at vertices and centroids (Tchon: "interpolated on the
   /// background octree"), for the refinement, the relocation and the statistics.
   metric::Interpolation interpolation = metric::Interpolation::log_euclidean;

@@ -212,7 +212,9 @@ Index mark_folded(HexMesh& mesh, const std::vector<Vec3>& trial, const std::vect
 // The step x_i ← x_i + t_i d_i with t_i = 1, halved on the vertices of every hex it would
 // fold, kMaxHalvings times, then 0 there (a hex whose corners do not move is as valid as
 // before): local, so one hard place does not hold the whole grid back. Records the steps
-// taken in `state`; returns the vertices held in place.
+// taken in `state` (a held vertex's factor is left alone: cutting it kept vertices that
+// were blocked early, while their neighbours had not moved yet, slow for the rest of the
+// run). Returns the vertices held in place.
 Index fold_free_step(Springs& s, HexMesh& mesh, const std::vector<Vec3>& d, PicardState& state,
                      RelocationReport& report) {
   put_positions(s.x, mesh);

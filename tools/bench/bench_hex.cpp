@@ -1,20 +1,23 @@
 // Overlay hex benchmark (Tchon §5): the metric of a water-jacket case (default the
 // largest, cases/wj-narrow, with its case.ini), then spring relocation of N³ overlay
 // grids over its bounding box: seconds per iteration and vertex updates per second at
-// each thread count (a fixed number of iterations, positions compared between thread
-// counts), iterations to convergence with the stage's defaults, inside-hex counts and
-// quality / metric edge-length figures before and after, peak RSS.
+// each thread count (a fixed number of iterations of the default solver, positions
+// compared between thread counts), then each solver (picard, jacobi) to convergence with
+// the stage's defaults — outer iterations, seconds, metric lookups per second, peak RSS,
+// inside-hex counts and quality / metric edge-length figures — Jacobi with its own cap.
 // The metric is built in one forked child and saved (field.omf + the prepared surface as
-// STL in a temporary folder); each grid then runs in its own child, which loads them, so
-// its peak RSS is the field's plus the grid's and the parent never starts OpenMP threads.
+// STL in a temporary folder); each grid's timing and each solver's run then runs in its
+// own child, which loads them, so its peak RSS is the field's plus the grid's and the
+// solver's, and the parent never starts OpenMP threads.
 //   bench_hex [--case DIR (cases/wj-narrow)] [--grids N,N,... (100,200)]
 //             [--threads T,T,... (1,2)] [--timing-iterations K (10)]
-//             [--max-iterations K (500)] [--relax W] [--tolerance T]
+//             [--max-iterations K (500)] [--jacobi-iterations K (3000)]
+//             [--solvers picard,jacobi] [--relax W] [--tolerance T]
 //             [--length-intervals K] [--interpolation cell|log-euclidean] [--margin M]
 //             [--gradation G (the case's metric.gradation)]
 //             [--quick] [--out FILE (bench_hex.json)]
 // (the --relax ... --margin values default to hexmesh::Options')
-// --quick: grids 30, timing 3 iterations, convergence cap 50, case cases/wj-wide unless
+// --quick: grids 30, timing 3 iterations, both caps 50, case cases/wj-wide unless
 // --case is given (a check that the driver works, not a measurement).
 #include <omp.h>
 #include <unistd.h>
@@ -53,7 +56,9 @@ struct Settings {
   std::vector<int> grids{100, 200};
   std::vector<int> threads{1, 2};
   int timing_iterations = 10;
-  int max_iterations = 500;
+  int max_iterations = 500;      ///< cap of the Picard solver (and of the timing runs' solver)
+  int jacobi_iterations = 3000;  ///< cap of the Jacobi reference
+  std::vector<hexmesh::Solver> solvers{hexmesh::Solver::picard, hexmesh::Solver::jacobi};
   hexmesh::Options hex;  ///< relax, length_intervals, interpolation, tolerance, margin
 };
 
@@ -81,7 +86,12 @@ json stats_json(const hexmesh::MeshStats& s) {
 
 json relocation_json(const hexmesh::RelocationReport& r) {
   const double loop_s = r.seconds - r.setup_seconds;
-  json j = {{"iterations", r.iterations},
+  json j = {{"solver", hexmesh::to_string(r.solver)},
+            {"iterations", r.iterations},
+            {"linear_iterations", r.linear_iterations},
+            {"step_halvings", r.step_halvings},
+            {"held_vertices", r.held_vertices},
+            {"equilibrium_residual", r.equilibrium_residual},
             {"converged", r.converged},
             {"max_relative_move", r.max_relative_move},
             {"seconds", r.seconds},
@@ -95,6 +105,8 @@ json relocation_json(const hexmesh::RelocationReport& r) {
     j["s_per_iteration"] = loop_s / r.iterations;
     j["vertex_updates_per_s"] = double(r.vertex_updates) / loop_s;
     j["query_share"] = r.query_seconds / loop_s;
+    j["metric_queries_per_s"] =
+        r.query_seconds > 0 ? double(r.metric_queries) / r.query_seconds : 0.0;
   }
   // The history, thinned to at most ~50 entries (first and last kept).
   json h = json::array();
@@ -176,7 +188,7 @@ json run_grid(int n, const Box3& solid, const std::filesystem::path& scratch,
   r["stats_before"] = stats_json(hexmesh::mesh_stats(grid, inside0.inside, &field));
   std::cerr << "  " << n << "^3: " << inside0.count << " hexes inside before relocation\n";
 
-  // Timing: a fixed number of iterations at each thread count.
+  // Timing: a fixed number of iterations at each thread count (the default solver).
   json timing = json::array();
   Points first;
   bool identical = true;
@@ -202,27 +214,42 @@ json run_grid(int n, const Box3& solid, const std::filesystem::path& scratch,
   r["timing"] = timing;
   r["threads_identical"] = identical;
 
-  // Convergence with the stage's defaults (capped).
-  hexmesh::HexMesh m = grid;
-  hexmesh::Options o = options;
-  o.max_iterations = settings.max_iterations;
+  r["peak_rss_mb_at_end"] = peak_rss_mb();
+  return r;
+}
+
+// Convergence of one solver with the stage's defaults (Jacobi with its own cap), in its
+// own child so that its peak RSS is the field's, the grid's and the solver's alone.
+json run_convergence(int n, hexmesh::Solver solver, const Box3& solid,
+                     const std::filesystem::path& scratch, const Settings& settings) {
+  const metric::MetricField field = metric::MetricField::load(scratch / "field.omf");
+  const surface::TriangleMesh surf = surface::read_stl(scratch / "surface.stl");
+  field.metric_at(solid.center(), metric::Interpolation::log_euclidean);  // the corner table
+  hexmesh::Options o = settings.hex;
+  o.grid = n;
+  o.solver = solver;
+  o.max_iterations =
+      solver == hexmesh::Solver::jacobi ? settings.jacobi_iterations : settings.max_iterations;
+  hexmesh::HexMesh m = hexmesh::overlay_grid(hexmesh::padded_box(solid, n, o.margin), n);
+  const double rss_before = rss()["peak_rss_mb"].get<double>();
   const auto rep = hexmesh::relocate(m, field, o);
   json c = relocation_json(rep);
-  c["threads"] = max_threads;
+  c["grid"] = n;
+  c["vertices"] = m.vertices();
+  c["threads"] = omp_get_max_threads();
   c["tolerance"] = o.tolerance;
   c["relax"] = o.relax;
   c["cap"] = o.max_iterations;
+  c["peak_rss_mb_before_relocation"] = rss_before;
   c["after"] = rss();
-  r["convergence"] = c;
-  std::cerr << "    convergence: " << rep.iterations << " iterations, converged " << rep.converged
-            << ", last move " << rep.max_relative_move << ", " << rep.seconds << " s\n";
-  const auto inside1 = hexmesh::interior_hexes(m, bvh, options.inside);
-  r["inside_after"] = inside1.count;
-  r["stats_after"] = stats_json(hexmesh::mesh_stats(m, inside1.inside, &field));
-  r["stats_after_all_hexes"] = stats_json(hexmesh::mesh_stats(m, {}, &field));
-  std::cerr << "  " << n << "^3: " << inside1.count << " hexes inside after relocation\n";
-  r["peak_rss_mb_at_end"] = peak_rss_mb();
-  return r;
+  std::cerr << "  " << n << "^3 " << hexmesh::to_string(solver) << ": " << rep.iterations
+            << " iterations, converged " << rep.converged << ", last move " << rep.max_relative_move
+            << ", " << rep.seconds << " s\n";
+  const spatial::TriangleBVH bvh(surf);
+  const auto inside = hexmesh::interior_hexes(m, bvh, o.inside);
+  c["inside_after"] = inside.count;
+  c["stats_after"] = stats_json(hexmesh::mesh_stats(m, inside.inside, &field));
+  return c;
 }
 
 }  // namespace
@@ -241,6 +268,7 @@ int main(int argc, char** argv) {
     settings.grids = {30};
     settings.timing_iterations = 3;
     settings.max_iterations = 50;
+    settings.jacobi_iterations = 50;
     settings.case_dir = cases / "wj-wide";
   }
   for (size_t i = 0; i < args.size(); ++i) {
@@ -261,6 +289,13 @@ int main(int argc, char** argv) {
       settings.timing_iterations = std::max(1, std::stoi(value));
     } else if (key == "--max-iterations") {
       settings.max_iterations = std::max(1, std::stoi(value));
+    } else if (key == "--jacobi-iterations") {
+      settings.jacobi_iterations = std::max(1, std::stoi(value));
+    } else if (key == "--solvers") {
+      settings.solvers.clear();
+      std::stringstream list(value);
+      for (std::string item; std::getline(list, item, ',');)
+        settings.solvers.push_back(hexmesh::parse_solver(item));
     } else if (key == "--relax") {
       settings.hex.relax = std::stod(value);
     } else if (key == "--tolerance") {
@@ -321,7 +356,13 @@ int main(int argc, char** argv) {
     json grids = json::array();
     for (const int n : settings.grids) {
       std::cerr << "grid " << n << "^3\n";
-      grids.push_back(in_child([&] { return run_grid(n, solid, scratch, settings); }));
+      json g = in_child([&] { return run_grid(n, solid, scratch, settings); });
+      json convergence = json::array();
+      for (const auto solver : settings.solvers)
+        convergence.push_back(
+            in_child([&] { return run_convergence(n, solver, solid, scratch, settings); }));
+      g["convergence"] = convergence;
+      grids.push_back(g);
     }
     report["grids"] = grids;
   } catch (const std::exception& e) {
