@@ -196,7 +196,9 @@ json run_grid(int n, const Box3& solid, const std::filesystem::path& scratch,
     hexmesh::HexMesh m = grid;
     hexmesh::Options o = options;
     o.max_iterations = settings.timing_iterations;
-    o.tolerance = 1e-300;  // never met: run all the iterations
+    // Jacobi: a tolerance never met runs all the iterations. Picard keeps its own (its CG
+    // solves to a tenth of it) and may stop early.
+    if (o.solver == hexmesh::Solver::jacobi) o.tolerance = 1e-300;
     omp_set_num_threads(t);
     const auto rep = hexmesh::relocate(m, field, o);
     json j = relocation_json(rep);
