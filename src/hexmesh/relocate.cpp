@@ -86,11 +86,12 @@ struct Springs {
   std::vector<Vec3> x;
   std::vector<std::uint8_t> free_axes;
   std::vector<metric::Metric> M;
+  std::vector<Index> leaf_hint;  ///< per vertex, the leaf its last metric came from
   std::vector<double> stiffness;
 };
 
 Springs springs_of(const HexMesh& mesh, const metric::MetricField& field, const Options& options) {
-  Springs s{field, options, build_edges(mesh), {}, {}, free_axes_of(mesh), {}, {}};
+  Springs s{field, options, build_edges(mesh), {}, {}, free_axes_of(mesh), {}, {}, {}};
   if (s.edges.rows() > std::ptrdiff_t(std::numeric_limits<Index>::max()))
     throw ResourceLimit("relocate: " + std::to_string(s.edges.rows()) +
                         " edges do not fit a 32-bit index");
@@ -99,15 +100,17 @@ Springs springs_of(const HexMesh& mesh, const metric::MetricField& field, const 
   s.x.resize(size_t(nv));
   for (Index i = 0; i < nv; ++i) s.x[size_t(i)] = mesh.V.row(i).transpose();
   s.M.resize(size_t(nv));
+  s.leaf_hint.assign(size_t(nv), -1);
   s.stiffness.resize(size_t(s.edges.rows()));
   return s;
 }
 
-// M at the vertices (one batched query) and k_e of Eq. 6 at the current positions.
+// M at the vertices (one batched query; a vertex still in the leaf of its last query
+// skips the leaf search) and k_e of Eq. 6 at the current positions.
 void update_stiffness(Springs& s, RelocationReport& report) {
   Stopwatch query;
   s.field.metrics_at(std::span<const Vec3>(s.x), std::span<metric::Metric>(s.M),
-                     s.options.interpolation);
+                     s.options.interpolation, std::span<Index>(s.leaf_hint));
   report.query_seconds += query.seconds();
   report.metric_queries += std::int64_t(s.x.size());
   query.restart();

@@ -283,7 +283,10 @@ MetricField MetricField::scaled_lengths(double s) const {
 Metric MetricField::metric_at(const Vec3& p, Interpolation how) const {
   std::uint32_t x, y, z;
   if (!frame_.to_index(p, x, y, z)) return outside_;
-  const Index leaf = locator_.find(tree_, x, y, z);
+  return metric_in_leaf(p, locator_.find(tree_, x, y, z), how);
+}
+
+Metric MetricField::metric_in_leaf(const Vec3& p, Index leaf, Interpolation how) const {
   if (how == Interpolation::cell) return metrics_[size_t(leaf)];
   const auto& c = corners();
   const auto& o = tree_.leaf(leaf);
@@ -318,6 +321,33 @@ void MetricField::metrics_at(std::span<const Vec3> points, std::span<Metric> out
   const std::ptrdiff_t n = std::ptrdiff_t(points.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) out[size_t(i)] = metric_at(points[size_t(i)], how);
+}
+
+void MetricField::metrics_at(std::span<const Vec3> points, std::span<Metric> out, Interpolation how,
+                             std::span<Index> leaf_hint) const {
+  if (out.size() != points.size() || leaf_hint.size() != points.size())
+    throw InternalError("MetricField::metrics_at: output or hint size differs from the points");
+  if (how == Interpolation::log_euclidean) corners();  // built once, before the threads
+  const std::ptrdiff_t n = std::ptrdiff_t(points.size());
+  const Index leaves = Index(tree_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Vec3& p = points[size_t(i)];
+    std::uint32_t x, y, z;
+    if (!frame_.to_index(p, x, y, z)) {
+      out[size_t(i)] = outside_;
+      continue;
+    }
+    Index& leaf = leaf_hint[size_t(i)];
+    bool inside = leaf >= 0 && leaf < leaves;
+    if (inside) {
+      const auto& o = tree_.leaf(leaf);
+      const std::uint32_t l = o.length();
+      inside = x - o.x < l && y - o.y < l && z - o.z < l;  // unsigned: also x >= o.x
+    }
+    if (!inside) leaf = locator_.find(tree_, x, y, z);
+    out[size_t(i)] = metric_in_leaf(p, leaf, how);
+  }
 }
 
 void MetricField::save(const std::filesystem::path& path) const {

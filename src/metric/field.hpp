@@ -74,6 +74,12 @@ class MetricField {
   Provenance provenance_at(const Vec3& p) const;
   void metrics_at(std::span<const Vec3> points, std::span<Metric> out,
                   Interpolation how = Interpolation::cell) const;
+  /// metrics_at for points that move a little between calls (a mesh being relocated):
+  /// `leaf_hint[i]` is the leaf point i was found in last time (or −1). While the point is
+  /// still inside that leaf the leaf search is skipped; otherwise it is searched and the
+  /// hint updated. The same metrics as metrics_at, bit for bit.
+  void metrics_at(std::span<const Vec3> points, std::span<Metric> out, Interpolation how,
+                  std::span<Index> leaf_hint) const;
 
   /// Written atomically (temporary file renamed into place).
   void save(const std::filesystem::path& path) const;
@@ -82,6 +88,8 @@ class MetricField {
  private:
   struct Corners;
   const Corners& corners() const;
+  /// The metric at p inside `leaf` (p's index coordinates within it).
+  Metric metric_in_leaf(const Vec3& p, Index leaf, Interpolation how) const;
 
   octree::Frame frame_;
   octree::LinearOctree tree_;
