@@ -166,6 +166,26 @@ TEST_CASE("hex from the saved field gives run's figures, the same for 1 and 2 th
   }
 }
 
+TEST_CASE("hex --hex.solver: picard by default, jacobi on request, recorded in the summary") {
+  const TorusRun& run = torus_run();
+  REQUIRE(run.result.exit_code == 0);
+  const auto picard = read_summary(run.dir)["hex"];
+  CHECK(picard["solver"] == "picard");
+  CHECK(picard["converged"] == true);
+  CHECK(picard["linear_iterations"].get<long>() > 0);
+  CHECK(picard["relocation_history"].size() == picard["relax_iterations"].get<size_t>());
+  const auto dir = run.t / "jacobi";
+  const auto r = run_cli("hex " + quote(run.dir / "field.omf") + " --surface " + quote(run.stl) +
+                         " --out " + quote(dir) + " --hex.grid 20 --hex.solver jacobi --quiet");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto jacobi = read_summary(dir)["hex"];
+  CHECK(jacobi["solver"] == "jacobi");
+  CHECK(jacobi["linear_iterations"] == 0);
+  // The sweep needs many more iterations than the solves (or stops at the cap).
+  CHECK(jacobi["relax_iterations"].get<int>() > 5 * picard["relax_iterations"].get<int>());
+}
+
 TEST_CASE("hex --hex.refine: a coarse grid pillowed, diced and relocated") {
   const TorusRun& run = torus_run();
   REQUIRE(run.result.exit_code == 0);
@@ -227,6 +247,8 @@ TEST_CASE("hex refuses bad options and bad input with one line and leaves nothin
       {"hex " + field + surface + " --out " + quote(out) + " --hex.grid -1", 2, "--hex.grid"},
       {"hex " + field + surface + " --out " + quote(out) + " --hex.interpolation cubic", 2,
        "--hex.interpolation"},
+      {"hex " + field + surface + " --out " + quote(out) + " --hex.solver newton", 2,
+       "--hex.solver"},
       {"hex " + field + surface + " --out " + quote(out) + " --config " + quote(t / "bad.ini"), 2,
        "--hex.relax"},
       {"hex " + field + surface + " --out " + quote(out) + " --hex.refine 1 --hex.max-hexes 500", 4,
