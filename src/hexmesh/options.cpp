@@ -51,6 +51,9 @@ void Options::validate() const {
   if (grid_from_field && grid > 0)
     throw BadOption("--hex.grid-from-field: not with --hex.grid " + std::to_string(grid) +
                     " (one or the other)");
+  if (grid_from_field && refine > 0)
+    throw BadOption("--hex.grid-from-field: not with --hex.refine " + std::to_string(refine) +
+                    " (the refinement starts from --hex.coarse-grid)");
   if (!(grid_quantile > 0 && grid_quantile <= 1)) bad("grid-quantile", grid_quantile, "in (0, 1]");
   if (target_elements < 0) bad("target-elements", target_elements, "0 (off) or >= 1");
   if (target_elements > 0 && grid > 0 && refine == 0)

@@ -47,7 +47,7 @@ struct Options {
   /// Cells per axis from the field instead (grid_cells_from_field, overlay_grid.hpp):
   /// along each axis the grid_quantile of the metric lengths of lines through the
   /// solid's box, so that relocation can give the edges metric length about 1. Not with
-  /// grid > 0.
+  /// grid > 0 nor with refine > 0 (the refinement starts from coarse_grid).
   bool grid_from_field = false;
   /// Quantile of the lines' metric lengths, in (0, 1]: 1 sizes the grid for the densest
   /// line.

@@ -249,6 +249,8 @@ TEST_CASE("hex refuses bad options and bad input with one line and leaves nothin
        "--hex.interpolation"},
       {"hex " + field + surface + " --out " + quote(out) + " --hex.solver newton", 2,
        "--hex.solver"},
+      {"hex " + field + surface + " --out " + quote(out) + " --hex.grid-from-field --hex.refine 1",
+       2, "--hex.grid-from-field: not with --hex.refine 1"},
       {"hex " + field + surface + " --out " + quote(out) + " --config " + quote(t / "bad.ini"), 2,
        "--hex.relax"},
       {"hex " + field + surface + " --out " + quote(out) + " --hex.refine 1 --hex.max-hexes 500", 4,
