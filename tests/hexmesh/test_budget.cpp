@@ -8,19 +8,15 @@
 #include "hexmesh/budget.hpp"
 #include "hexmesh/overlay_grid.hpp"
 #include "octree/octant.hpp"
+#include "unit_box.hpp"
 
 using namespace octometric;
 using namespace octometric::hexmesh;
 using metric::Metric;
 
-namespace {
+using octometric::testing::unit_box;
 
-Box3 unit_box() {
-  Box3 b;
-  b.min = Vec3::Zero();
-  b.max = Vec3::Ones();
-  return b;
-}
+namespace {
 
 // Level 4 over the padded unit cube, sizes varying along x and y, exterior labelled.
 metric::MetricField varying_field() {

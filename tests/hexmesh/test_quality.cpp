@@ -8,18 +8,14 @@
 #include "hexmesh/mesh_stats.hpp"
 #include "hexmesh/overlay_grid.hpp"
 #include "hexmesh/quality.hpp"
+#include "unit_box.hpp"
 
 using namespace octometric;
 using namespace octometric::hexmesh;
 
-namespace {
+using octometric::testing::unit_box;
 
-Box3 unit_box() {
-  Box3 b;
-  b.min = Vec3::Zero();
-  b.max = Vec3::Ones();
-  return b;
-}
+namespace {
 
 // The unit cube as a one-hex mesh, its corners moved by `move(corner, position)`.
 template <typename F>

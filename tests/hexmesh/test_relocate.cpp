@@ -22,19 +22,15 @@
 #include "hexmesh/relocate.hpp"
 #include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
+#include "unit_box.hpp"
 
 using namespace octometric;
 using namespace octometric::hexmesh;
 using metric::Metric;
 
-namespace {
+using octometric::testing::unit_box;
 
-Box3 unit_box() {
-  Box3 b;
-  b.min = Vec3::Zero();
-  b.max = Vec3::Ones();
-  return b;
-}
+namespace {
 
 // A field on the uniform octree of `level` over a padded unit cube, each leaf's metric
 // `at(centre)`.

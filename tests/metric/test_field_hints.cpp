@@ -6,6 +6,7 @@
 #include <random>
 
 #include "metric/field.hpp"
+#include "unit_box.hpp"
 
 using namespace octometric;
 using metric::Metric;
@@ -15,10 +16,7 @@ namespace {
 // A field on the uniform octree of level 3 over the unit cube (padded), each leaf's
 // metric varying in size and direction with its centre.
 metric::MetricField varying_field() {
-  Box3 b;
-  b.min = Vec3::Zero();
-  b.max = Vec3::Ones();
-  const auto frame = octree::Frame::around(b, 0.05);
+  const auto frame = octree::Frame::around(testing::unit_box(), 0.05);
   std::vector<octree::Octant> leaves;
   std::vector<Metric> metrics;
   const int level = 3;

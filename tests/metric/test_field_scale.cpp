@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "metric/build_metric.hpp"
 #include "metric/field.hpp"
+#include "omf_digest.hpp"
 #include "shapes/shapes.hpp"
 #include "temp_dir.hpp"
 
@@ -58,18 +59,9 @@ std::string read_bytes(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-std::uint64_t fnv1a(const char* data, size_t n) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= std::uint8_t(data[i]);
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 // `body` (every byte before the digest) with its digest, written to `p`.
 void write_with_digest(const std::filesystem::path& p, std::string body) {
-  const std::uint64_t digest = fnv1a(body.data(), body.size());
+  const std::uint64_t digest = testing::fnv1a(body.data(), body.size());
   body.append(reinterpret_cast<const char*>(&digest), 8);
   std::ofstream out(p, std::ios::binary);
   out.write(body.data(), std::streamsize(body.size()));

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "metric/build_metric.hpp"
 #include "metric/field.hpp"
+#include "omf_digest.hpp"
 #include "shapes/shapes.hpp"
 #include "temp_dir.hpp"
 
@@ -40,15 +41,6 @@ Labelled run_labelled(const surface::TriangleMesh& mesh, const pipeline::Pipelin
 
 Index count(const std::vector<Provenance>& p, Provenance q) {
   return Index(std::count(p.begin(), p.end(), q));
-}
-
-std::uint64_t fnv1a(const char* data, size_t n) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= std::uint8_t(data[i]);
-    h *= 1099511628211ULL;
-  }
-  return h;
 }
 
 }  // namespace
@@ -168,7 +160,7 @@ TEST_CASE("provenance: saved and loaded, a version-1 file loads as unknown") {
   std::string v1 = bytes.substr(0, bytes.size() - 16 - n);
   const std::uint32_t one = 1;
   std::memcpy(v1.data() + 8, &one, 4);
-  const std::uint64_t digest = fnv1a(v1.data(), v1.size());
+  const std::uint64_t digest = testing::fnv1a(v1.data(), v1.size());
   v1.append(reinterpret_cast<const char*>(&digest), 8);
   {
     std::ofstream out(dir / "v1.omf", std::ios::binary);
@@ -180,7 +172,7 @@ TEST_CASE("provenance: saved and loaded, a version-1 file loads as unknown") {
   // A label out of range is refused.
   std::string bad = bytes;
   bad[bytes.size() - 17] = char(100);  // the last label, before the scale and the digest
-  const std::uint64_t d2 = fnv1a(bad.data(), bad.size() - 8);
+  const std::uint64_t d2 = testing::fnv1a(bad.data(), bad.size() - 8);
   std::memcpy(bad.data() + bad.size() - 8, &d2, 8);
   {
     std::ofstream out(dir / "bad.omf", std::ios::binary);
