@@ -88,8 +88,8 @@ struct Options {
   /// ω of Eq. 5 (the Jacobi solver only), in (0, 1].
   double relax = 0.5;
   /// Relocation stops when Eq. 5's move of every vertex is within this fraction of its
-  /// mean incident edge length (Picard: the undamped move, i.e. the equilibrium residual;
-  /// Jacobi: the damped move of the last iteration).
+  /// mean incident edge length (Picard: the damped step towards the frozen solution,
+  /// before the no-fold cut; Jacobi: the damped move of the last iteration).
   double tolerance = 1e-3;
   /// Cap on the relocation iterations: Picard's frozen solves, or Jacobi's sweeps (0: no
   /// relocation).

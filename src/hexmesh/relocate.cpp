@@ -13,6 +13,7 @@
 #include "hexmesh/build_edges.hpp"
 #include "hexmesh/frozen_springs.hpp"
 #include "hexmesh/quality.hpp"
+#include "hexmesh/spring_blend.hpp"
 #include "hexmesh/spring_system.hpp"
 
 namespace octometric::hexmesh {
@@ -169,10 +170,19 @@ void put_positions(const std::vector<Vec3>& x, HexMesh& mesh) {
 // displacement turns back at every step. Each turn halves its factor (down to
 // kMinFactor) and lowers its ceiling by 1/√2; while it does not turn, the factor regrows
 // by 1/4 up to the ceiling. A vertex that keeps turning is so bisected onto the kink; one
-// that turned once is slowed only a little.
+// that turned once is slowed only a little. Also each vertex's blend α (spring_blend.hpp)
+// and whether its last step was cut to keep a hex valid.
 struct PicardState {
+  explicit PicardState(size_t nv)
+      : last_step(nv, Vec3::Zero()),
+        factor(nv, kMaxFactor),
+        ceiling(nv, kMaxFactor),
+        blend(nv, 0.0),
+        cut(nv, 0) {}
   std::vector<Vec3> last_step;
   std::vector<double> factor, ceiling;
+  std::vector<double> blend;
+  std::vector<std::uint8_t> cut;
 };
 
 // d_i = f_i (y_i − x_i), each vertex's factor f_i updated as above.
@@ -236,6 +246,7 @@ Index fold_free_step(Springs& s, HexMesh& mesh, const std::vector<Vec3>& d, Pica
   Index held = 0;
   for (size_t i = 0; i < nv; ++i) {
     state.last_step[i] = t[i] * d[i];
+    state.cut[i] = t[i] < 1.0;
     held += t[i] == 0 && d[i] != Vec3::Zero();
   }
   s.x.swap(trial);
@@ -251,21 +262,29 @@ double largest_relative_step(const std::vector<Vec3>& d, const std::vector<doubl
   return worst;
 }
 
+// The vertices whose springs are evened out (α > 0).
+Index blended_vertices(const PicardState& state) {
+  return Index(
+      std::count_if(state.blend.begin(), state.blend.end(), [](double a) { return a > 0; }));
+}
+
 // Picard iteration on Eq. 5's fixed point: at the current positions the stiffnesses,
-// the frozen-stiffness systems solved (frozen_springs.hpp), a damped step towards their
-// solution as far as no hex folds; until no vertex moves by more than the tolerance.
+// evened out where earlier steps had to be cut (spring_blend.hpp), the frozen-stiffness
+// systems solved (frozen_springs.hpp), a damped step towards their solution as far as no
+// hex folds; until no vertex moves by more than the tolerance.
 void picard_iterations(Springs& s, HexMesh& mesh, RelocationReport& report) {
   const size_t nv = s.x.size();
-  PicardState state{std::vector<Vec3>(nv, Vec3::Zero()), std::vector<double>(nv, kMaxFactor),
-                    std::vector<double>(nv, kMaxFactor)};
+  PicardState state(nv);
   const double inner = kInnerFraction * s.options.tolerance;
   while (report.iterations < s.options.max_iterations) {
     update_stiffness(s, report);
     const std::vector<double> h = mean_edge_lengths(s.adj, s.x);
     report.equilibrium_residual = equilibrium_residual(s.adj, s.stiffness, s.free_axes, h, s.x);
+    raise_blend(s.adj, state.cut, state.blend);
+    const std::vector<double> k = blended_stiffness(s.edges, s.stiffness, state.blend);
     std::vector<Vec3> y = s.x;
     const FrozenSolveReport solve =
-        solve_frozen_springs(s.adj, s.stiffness, s.free_axes, h, inner, kMaxLinearIterations, y);
+        solve_frozen_springs(s.adj, k, s.free_axes, h, inner, kMaxLinearIterations, y);
     report.linear_iterations += solve.iterations;
     const std::vector<Vec3> d = damped_displacements(s, y, state);
     const Index held = fold_free_step(s, mesh, d, state, report);
@@ -274,6 +293,7 @@ void picard_iterations(Springs& s, HexMesh& mesh, RelocationReport& report) {
     report.max_relative_move = largest_relative_step(d, h);
     report.history.push_back(report.max_relative_move);
     report.held_vertices += held;
+    report.blended_vertices = blended_vertices(state);
     if (report.max_relative_move <= s.options.tolerance) {
       report.converged = true;
       return;

@@ -48,10 +48,12 @@ struct RelocationReport {
   std::int64_t linear_iterations = 0;  ///< Picard: CG iterations over all solves
   std::int64_t step_halvings = 0;      ///< Picard: rounds of halving steps that would fold a hex
   std::int64_t held_vertices = 0;      ///< Picard: vertex steps given up (held) to keep hexes valid
-  double seconds = 0;                  ///< total, adjacency build included
-  double setup_seconds = 0;            ///< edges and adjacency
-  double query_seconds = 0;            ///< in MetricField queries (the whole edge pass with
-                                       ///< length_intervals > 1, which queries there)
+  /// Picard: vertices whose springs were evened out at the end (α > 0, spring_blend.hpp).
+  Index blended_vertices = 0;
+  double seconds = 0;        ///< total, adjacency build included
+  double setup_seconds = 0;  ///< edges and adjacency
+  double query_seconds = 0;  ///< in MetricField queries (the whole edge pass with
+                             ///< length_intervals > 1, which queries there)
   std::int64_t metric_queries = 0;
   std::int64_t vertex_updates = 0;    ///< #V × iterations
   std::int64_t degenerate_edges = 0;  ///< edge evaluations with zero or non-finite length

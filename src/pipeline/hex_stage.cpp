@@ -98,6 +98,7 @@ void record_relocation(Summary& summary, const hexmesh::RelocationReport& rel) {
   summary.set("hex.linear_iterations", rel.linear_iterations);
   summary.set("hex.step_halvings", rel.step_halvings);
   summary.set("hex.held_vertices", rel.held_vertices);
+  summary.set("hex.blended_vertices", std::int64_t(rel.blended_vertices));
   summary.set("hex.equilibrium_residual", rel.equilibrium_residual);
   summary.set("hex.converged", rel.converged);
   summary.set("hex.max_relative_move", rel.max_relative_move);

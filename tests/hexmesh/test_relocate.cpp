@@ -333,3 +333,31 @@ TEST_CASE("overlay_grid: cells per axis from the field's line metric lengths") {
   CHECK(grid_cells_from_field(split, unit_box(), 0.9, 0, 30) == std::array<Index, 3>{22, 30, 30});
   CHECK_THROWS_AS(grid_cells_from_field(split, unit_box(), 1.5, 0, 30), BadOption);
 }
+
+TEST_CASE(
+    "hexmesh: relocate — where Eq. 5's equilibrium folds, Picard evens the springs and "
+    "converges") {
+  // A spherical shell (radius 0.3, 0.04 thick) of sizes 0.002 across and 0.05 along, in a
+  // background of 0.5: a 10³ grid drawn onto it folds unless its steps are cut.
+  const auto field = field_of(5, [](const Vec3& c) {
+    const Vec3 r = c - Vec3(0.45, 0.5, 0.55);
+    if (std::abs(r.norm() - 0.3) > 0.02) return Metric::from_sizes(Mat3::Identity(), 0.5, 0.5, 0.5);
+    Mat3 R;
+    R.col(0) = r.normalized();
+    R.col(1) = R.col(0).unitOrthogonal();
+    R.col(2) = R.col(0).cross(Vec3(R.col(1)));
+    return Metric::from_sizes(R, 0.002, 0.05, 0.05);
+  });
+  HexMesh mesh = overlay_grid(unit_box(), 10);
+  Options o;
+  o.max_iterations = 500;
+  const RelocationReport r = relocate(mesh, field, o);
+  WARN("shell: " << r.iterations << " solves, " << r.step_halvings << " halvings, "
+                 << r.blended_vertices << " of " << mesh.vertices() << " vertices evened");
+  CHECK(r.converged);
+  CHECK(r.step_halvings > 0);
+  CHECK(r.blended_vertices > 0);
+  CHECK(r.blended_vertices < mesh.vertices() / 2);
+  CHECK(mesh_stats(mesh, {}, &field).inverted == 0);
+  CHECK(on_their_faces(mesh));
+}

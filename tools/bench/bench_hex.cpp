@@ -91,6 +91,7 @@ json relocation_json(const hexmesh::RelocationReport& r) {
             {"linear_iterations", r.linear_iterations},
             {"step_halvings", r.step_halvings},
             {"held_vertices", r.held_vertices},
+            {"blended_vertices", std::int64_t(r.blended_vertices)},
             {"equilibrium_residual", r.equilibrium_residual},
             {"converged", r.converged},
             {"max_relative_move", r.max_relative_move},
