@@ -7,13 +7,45 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <span>
 #include <string>
 
 #include "core/error.hpp"
 #include "core/output_files.hpp"
+#include "octree/leaf_search.hpp"
 
 namespace octometric::metric {
 namespace {
+
+// Batches at least this large are looked up in Morton order (below it the sort does not
+// pay).
+constexpr size_t kMortonBatch = size_t(1) << 14;
+
+// The indices of `points` in Morton order of their cells at the frame's finest level
+// (an LSD radix sort, 4 passes of 8 bits, of the top 32 bits of the 63-bit point key;
+// ties and points outside the frame keep their input order), so that consecutive lookups
+// walk neighbouring leaves.
+std::vector<std::uint32_t> morton_order(const octree::Frame& frame, std::span<const Vec3> points) {
+  const size_t n = points.size();
+  std::vector<std::uint32_t> key(n), order(n), next(n);
+  const std::ptrdiff_t sn = std::ptrdiff_t(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) {
+    std::uint32_t x = 0, y = 0, z = 0;
+    const bool in = frame.to_index(points[size_t(i)], x, y, z);
+    key[size_t(i)] = in ? std::uint32_t(octree::leaf_search::point_key(x, y, z) >> 31) : 0;
+  }
+  for (size_t i = 0; i < n; ++i) order[i] = std::uint32_t(i);
+  for (int shift = 0; shift < 32; shift += 8) {
+    std::array<size_t, 257> start{};
+    for (const std::uint32_t i : order) ++start[((key[i] >> shift) & 0xff) + 1];
+    for (size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+    for (const std::uint32_t i : order) next[start[(key[i] >> shift) & 0xff]++] = i;
+    order.swap(next);
+  }
+  return order;
+}
 
 constexpr char kMagic[8] = {'O', 'M', 'F', 'I', 'E', 'L', 'D', '\0'};
 constexpr std::uint32_t kVersion = 3;  // 1: without provenance, 2: without scale; still read
@@ -319,8 +351,17 @@ void MetricField::metrics_at(std::span<const Vec3> points, std::span<Metric> out
     throw InternalError("MetricField::metrics_at: output size differs from the point count");
   if (how == Interpolation::log_euclidean) corners();  // built once, before the threads
   const std::ptrdiff_t n = std::ptrdiff_t(points.size());
+  if (points.size() < kMortonBatch || points.size() > std::numeric_limits<std::uint32_t>::max()) {
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) out[size_t(i)] = metric_at(points[size_t(i)], how);
+    for (std::ptrdiff_t i = 0; i < n; ++i) out[size_t(i)] = metric_at(points[size_t(i)], how);
+    return;
+  }
+  const std::vector<std::uint32_t> order = morton_order(frame_, points);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const size_t j = order[size_t(i)];
+    out[j] = metric_at(points[j], how);
+  }
 }
 
 void MetricField::metrics_at(std::span<const Vec3> points, std::span<Metric> out, Interpolation how,

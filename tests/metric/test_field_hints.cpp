@@ -1,7 +1,8 @@
 // MetricField::metrics_at with per-point leaf hints (the relocation's lookups): the same
 // metrics as without hints, bit for bit, for both interpolations, as points move inside
 // and across leaves and leave the root; each hint ends as the leaf holding its point;
-// stale or invalid hints are searched again.
+// stale or invalid hints are searched again. A batch large enough to be looked up in
+// Morton order gives each point's own metric_at, bit for bit, in the input's slots.
 #include <catch2/catch.hpp>
 #include <random>
 
@@ -60,5 +61,22 @@ TEST_CASE("field: hinted lookups give the unhinted metrics bit for bit") {
     const auto& o = field.tree().leaf(hint[i]);
     CHECK((x >= o.x && x - o.x < o.length() && y >= o.y && y - o.y < o.length() && z >= o.z &&
            z - o.z < o.length()));
+  }
+}
+
+TEST_CASE("field: a large batch (looked up in Morton order) gives each point's metric_at") {
+  const auto field = varying_field();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.2, 1.2);  // some outside the root
+  std::vector<Vec3> p(40000);
+  for (auto& q : p) q = Vec3(u(rng), u(rng), u(rng));
+  p[5] = p[6];  // a tie keeps both slots
+  std::vector<Metric> batch(p.size());
+  for (auto how : {metric::Interpolation::cell, metric::Interpolation::log_euclidean}) {
+    field.metrics_at(p, batch, how);
+    for (size_t i = 0; i < p.size(); ++i) {
+      INFO("point " << i);
+      REQUIRE(batch[i].m == field.metric_at(p[i], how).m);
+    }
   }
 }

@@ -149,6 +149,32 @@ json time_queries(const metric::MetricField& field, const std::vector<Vec3>& poi
   return j;
 }
 
+// The baseline for the Morton-ordered batch: MetricField::metric_at point by point in
+// the input order, 2 threads, median of `repeat`; checks it gives `expected` bit for bit.
+json time_in_input_order(const metric::MetricField& field, const std::vector<Vec3>& points,
+                         const std::vector<metric::Metric>& expected, metric::Interpolation how,
+                         int repeat) {
+  omp_set_num_threads(2);
+  std::vector<metric::Metric> out(points.size());
+  std::vector<double> s;
+  const std::ptrdiff_t n = std::ptrdiff_t(points.size());
+  for (int r = 0; r < repeat; ++r) {
+    Stopwatch w;
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) out[size_t(i)] = field.metric_at(points[size_t(i)], how);
+    s.push_back(w.seconds());
+  }
+  json j;
+  j["threads"] = 2;
+  j["s"] = median(s);
+  j["s_runs"] = s;
+  j["queries_per_s"] = double(points.size()) / median(s);
+  j["identical_to_batch"] = out == expected;
+  std::cerr << "  " << (how == metric::Interpolation::cell ? "cell" : "log-euclidean")
+            << ", point by point in input order, 2 threads: " << median(s) << " s\n";
+  return j;
+}
+
 // vtkStaticCellLocator::FindCell on points [0, count) with `threads` threads, one
 // vtkGenericCell (and pcoords / weights) per thread. Returns the cell ids in `ids`.
 json time_vtk(vtkStaticCellLocator* locator, const std::vector<Vec3>& points, size_t count,
@@ -288,6 +314,8 @@ json run(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& opt
   q["cell_2_threads"] =
       time_queries(field, points, cell2, metric::Interpolation::cell, 2, settings.repeat);
   q["cell_identical"] = cell1 == cell2;
+  q["cell_in_input_order_2_threads"] =
+      time_in_input_order(field, points, cell2, metric::Interpolation::cell, settings.repeat);
   {
     omp_set_num_threads(max_threads);
     std::vector<metric::Metric> one(1);
@@ -306,6 +334,8 @@ json run(const surface::TriangleMesh& mesh, const pipeline::PipelineOptions& opt
     q["log_euclidean_2_threads"] =
         time_queries(field, points, log2, metric::Interpolation::log_euclidean, 2, settings.repeat);
     q["log_euclidean_identical"] = log1 == log2;
+    q["log_euclidean_in_input_order_2_threads"] = time_in_input_order(
+        field, points, log2, metric::Interpolation::log_euclidean, settings.repeat);
   }
   // The leaf of each point (untimed), for checking VTK's answers.
   std::vector<Index> leaf(points.size());
