@@ -32,6 +32,7 @@ void raise_blend(const Adjacency& adj, const std::vector<std::uint8_t>& cut,
 
 std::vector<double> blended_stiffness(const Edges& edges, const std::vector<double>& k,
                                       const std::vector<double>& alpha) {
+  if (std::none_of(alpha.begin(), alpha.end(), [](double a) { return a > 0; })) return k;
   double log_sum = 0;
   std::int64_t positive = 0;
   for (const double ke : k)
