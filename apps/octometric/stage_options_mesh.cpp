@@ -62,6 +62,13 @@ void add_hex_relocation_options(po::options_description& d, hexmesh::Options& o)
   d.add_options()("hex.max-iterations", value_of(o.max_iterations),
                   "cap on the relocation iterations: picard's solves or jacobi's sweeps (0: no "
                   "relocation)");
+  d.add_options()("hex.levels", value_of(o.levels),
+                  "picard on the overlay grid: lattices of the nested start, the grid "
+                  "included, each with half the cells per axis of the next (0: as many as keep "
+                  "8 cells per axis; 1: the grid alone)");
+  d.add_options()("hex.multigrid", flag_of(o.multigrid),
+                  "picard on the overlay grid: precondition its linear systems by a multigrid "
+                  "cycle on the grid's lattice (false: by their diagonal)");
 }
 
 // How the metric is looked up and lengths measured (Eq. 6), and which hexes are inside.

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <optional>
+
+#include "hexmesh/lattice_multigrid.hpp"
 
 namespace octometric::hexmesh {
 namespace {
@@ -77,7 +80,7 @@ struct Krylov {
   std::vector<Vec3> r, z, p, q;
 };
 
-// y += α p, r −= α q, z = r / D; returns max_i |r_i| / (D_i h_i).
+// y += α p, r −= α q; returns max_i |r_i| / (D_i h_i).
 double update_iterate(const Rows& rows, const Vec3& alpha, Krylov& k, std::vector<Vec3>& y) {
   const std::ptrdiff_t n = std::ptrdiff_t(y.size());
   double worst = 0;
@@ -85,10 +88,17 @@ double update_iterate(const Rows& rows, const Vec3& alpha, Krylov& k, std::vecto
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     y[size_t(i)] += alpha.cwiseProduct(k.p[size_t(i)]);
     k.r[size_t(i)] -= alpha.cwiseProduct(k.q[size_t(i)]);
-    k.z[size_t(i)] = k.r[size_t(i)] / rows.diagonal[size_t(i)];
     worst = std::max(worst, k.r[size_t(i)].norm() * rows.test_scale[size_t(i)]);
   }
   return worst;
+}
+
+// z = B r: the lattice's V-cycle, or r / D.
+void precondition(const Rows& rows, const LatticeMultigrid* multigrid, Krylov& k) {
+  if (multigrid) return multigrid->apply(k.r, k.z);
+  const std::ptrdiff_t n = std::ptrdiff_t(k.r.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) k.z[size_t(i)] = k.r[size_t(i)] / rows.diagonal[size_t(i)];
 }
 
 }  // namespace
@@ -96,8 +106,12 @@ double update_iterate(const Rows& rows, const Vec3& alpha, Krylov& k, std::vecto
 FrozenSolveReport solve_frozen_springs(const Adjacency& adj, const std::vector<double>& stiffness,
                                        const std::vector<std::uint8_t>& free_axes,
                                        const std::vector<double>& mean_length, double tolerance,
-                                       int max_iterations, std::vector<Vec3>& y) {
+                                       int max_iterations, std::vector<Vec3>& y,
+                                       const Cells* lattice) {
   const Rows rows = rows_of(adj, stiffness, free_axes, mean_length);
+  std::optional<LatticeMultigrid> multigrid;
+  if (lattice) multigrid.emplace(*lattice, adj, stiffness, rows.mask, rows.diagonal);
+  const LatticeMultigrid* mg = multigrid ? &*multigrid : nullptr;
   const std::ptrdiff_t n = std::ptrdiff_t(y.size());
   Krylov k{std::vector<Vec3>(size_t(n)), std::vector<Vec3>(size_t(n)), std::vector<Vec3>(size_t(n)),
            std::vector<Vec3>(size_t(n))};
@@ -106,9 +120,10 @@ FrozenSolveReport solve_frozen_springs(const Adjacency& adj, const std::vector<d
 #pragma omp parallel for schedule(static) reduction(max : worst)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     k.r[size_t(i)] = minus_laplacian(adj, stiffness, rows, y, i);
-    k.z[size_t(i)] = k.p[size_t(i)] = k.r[size_t(i)] / rows.diagonal[size_t(i)];
     worst = std::max(worst, k.r[size_t(i)].norm() * rows.test_scale[size_t(i)]);
   }
+  precondition(rows, mg, k);
+  k.p = k.z;
   Vec3 rz = chunked_dot(k.r, k.z);
   while (worst > tolerance && report.iterations < max_iterations) {
 #pragma omp parallel for schedule(static)
@@ -116,6 +131,7 @@ FrozenSolveReport solve_frozen_springs(const Adjacency& adj, const std::vector<d
       k.q[size_t(i)] = -minus_laplacian(adj, stiffness, rows, k.p, i);
     const Vec3 alpha = safe_ratio(rz, chunked_dot(k.p, k.q));
     worst = update_iterate(rows, alpha, k, y);
+    precondition(rows, mg, k);
     const Vec3 rz_next = chunked_dot(k.r, k.z);
     const Vec3 beta = safe_ratio(rz_next, rz);
     rz = rz_next;

@@ -13,6 +13,7 @@
 // slots; memory: five Vec3 vectors and one double per vertex.
 #include <vector>
 
+#include "hexmesh/lattice.hpp"
 #include "hexmesh/spring_system.hpp"
 
 namespace octometric::hexmesh {
@@ -28,10 +29,13 @@ struct FrozenSolveReport {
 /// residual vector Σ_j k_ij (y_j − y_i) on the free axes, D_i = Σ_j k_ij and h_i =
 /// mean_length[i] (the Jacobi step of Eq. 5 at ω = 1, relative to the vertex's edges:
 /// the measure hexmesh::equilibrium_residual takes), or max_iterations. Vertices with
-/// D_i = 0 or h_i = 0 are held.
+/// D_i = 0 or h_i = 0 are held. With `lattice` (the cells of a mesh that is a lattice,
+/// lattice.hpp) the preconditioner is a multigrid V-cycle (lattice_multigrid.hpp) instead
+/// of the diagonal.
 FrozenSolveReport solve_frozen_springs(const Adjacency& adj, const std::vector<double>& stiffness,
                                        const std::vector<std::uint8_t>& free_axes,
                                        const std::vector<double>& mean_length, double tolerance,
-                                       int max_iterations, std::vector<Vec3>& y);
+                                       int max_iterations, std::vector<Vec3>& y,
+                                       const Cells* lattice = nullptr);
 
 }  // namespace octometric::hexmesh

@@ -94,6 +94,12 @@ struct Options {
   /// Cap on the relocation iterations: Picard's frozen solves, or Jacobi's sweeps (0: no
   /// relocation).
   int max_iterations = 500;
+  /// Picard on the overlay grid: lattices of the nested start, the grid included (0: as
+  /// many as keep 8 cells on every axis, halving the cells per axis; 1: the grid alone).
+  int levels = 0;
+  /// Picard on the overlay grid: the frozen systems preconditioned by a multigrid V-cycle
+  /// on the lattice (lattice_multigrid.hpp); false, or any other mesh: the diagonal.
+  bool multigrid = true;
   /// How M is looked up at vertices and centroids (Tchon: "interpolated on the
   /// background octree"), for the refinement, the relocation and the statistics.
   metric::Interpolation interpolation = metric::Interpolation::log_euclidean;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -12,6 +13,8 @@
 #include "core/stopwatch.hpp"
 #include "hexmesh/build_edges.hpp"
 #include "hexmesh/frozen_springs.hpp"
+#include "hexmesh/lattice.hpp"
+#include "hexmesh/overlay_grid.hpp"
 #include "hexmesh/quality.hpp"
 #include "hexmesh/spring_blend.hpp"
 #include "hexmesh/spring_system.hpp"
@@ -77,6 +80,23 @@ StepResult spring_step(const Adjacency& adj, const std::vector<double>& stiffnes
   return {worst, frozen};
 }
 
+// Per vertex, the hexes it is a corner of (CSR, ascending).
+struct VertexHexes {
+  std::vector<size_t> start;
+  std::vector<Index> hex;
+};
+VertexHexes vertex_hexes(const HexMesh& mesh) {
+  VertexHexes vh{std::vector<size_t>(size_t(mesh.vertices()) + 1, 0), {}};
+  for (Index h = 0; h < mesh.hexes(); ++h)
+    for (int c = 0; c < 8; ++c) ++vh.start[size_t(mesh.H(h, c)) + 1];
+  for (size_t v = 0; v < size_t(mesh.vertices()); ++v) vh.start[v + 1] += vh.start[v];
+  vh.hex.resize(vh.start.back());
+  std::vector<size_t> next(vh.start.begin(), vh.start.end() - 1);
+  for (Index h = 0; h < mesh.hexes(); ++h)
+    for (int c = 0; c < 8; ++c) vh.hex[next[size_t(mesh.H(h, c))]++] = h;
+  return vh;
+}
+
 // What both solvers share: the mesh's edges and adjacency, the positions, the held
 // axes, and the metrics and stiffnesses at the current positions.
 struct Springs {
@@ -89,10 +109,13 @@ struct Springs {
   std::vector<metric::Metric> M;
   std::vector<Index> leaf_hint;  ///< per vertex, the leaf its last metric came from
   std::vector<double> stiffness;
+  std::optional<Cells> lattice;  ///< the cells when the mesh is a lattice (lattice.hpp)
+  VertexHexes vertex_hexes;      ///< Picard's no-fold step
 };
 
 Springs springs_of(const HexMesh& mesh, const metric::MetricField& field, const Options& options) {
-  Springs s{field, options, build_edges(mesh), {}, {}, free_axes_of(mesh), {}, {}, {}};
+  Springs s{field, options, build_edges(mesh),   {}, {}, free_axes_of(mesh), {},
+            {},    {},      lattice_cells(mesh), {}};
   if (s.edges.rows() > std::ptrdiff_t(std::numeric_limits<Index>::max()))
     throw ResourceLimit("relocate: " + std::to_string(s.edges.rows()) +
                         " edges do not fit a 32-bit index");
@@ -103,6 +126,7 @@ Springs springs_of(const HexMesh& mesh, const metric::MetricField& field, const 
   s.M.resize(size_t(nv));
   s.leaf_hint.assign(size_t(nv), -1);
   s.stiffness.resize(size_t(s.edges.rows()));
+  if (options.solver == Solver::picard) s.vertex_hexes = vertex_hexes(mesh);
   return s;
 }
 
@@ -159,6 +183,11 @@ constexpr int kMaxHalvings = 20;
 // 0.25 / 64 of an edge on wj-medium).
 constexpr double kMaxFactor = 1.0;
 constexpr double kMinFactor = 1.0 / (1 << 20);
+// The nested start's coarse lattices: solved to this multiple of hex.tolerance (their
+// equilibrium is the fine one's only to the coarse lattice's resolution), and coarsened
+// while every axis keeps this many cells.
+constexpr double kCoarseTolerance = 10;
+constexpr Index kMinLevelCells = 8;
 
 // The positions into mesh.V.
 void put_positions(const std::vector<Vec3>& x, HexMesh& mesh) {
@@ -183,6 +212,8 @@ struct PicardState {
   std::vector<double> factor, ceiling;
   std::vector<double> blend;
   std::vector<std::uint8_t> cut;
+  /// Each hex's smallest scaled Jacobian at the current positions (empty: not known yet).
+  std::vector<double> quality;
 };
 
 // d_i = f_i (y_i − x_i), each vertex's factor f_i updated as above.
@@ -206,12 +237,10 @@ std::vector<Vec3> damped_displacements(const Springs& s, const std::vector<Vec3>
   return d;
 }
 
-// Marks the vertices of the hexes valid at the start of the step (scaled Jacobian > 0
-// in `before`) that are not at `trial`; returns how many hexes.
-Index mark_folded(HexMesh& mesh, const std::vector<Vec3>& trial, const std::vector<double>& before,
-                  std::vector<std::uint8_t>& marked) {
-  put_positions(trial, mesh);
-  const std::vector<double> after = min_scaled_jacobians(mesh);
+// Marks the corners of the hexes valid at the start of the step (scaled Jacobian > 0 in
+// `before`) that are not in `after`; returns how many hexes.
+Index mark_folded(const HexMesh& mesh, const std::vector<double>& before,
+                  const std::vector<double>& after, std::vector<std::uint8_t>& marked) {
   std::fill(marked.begin(), marked.end(), 0);
   Index folded = 0;
   for (Index h = 0; h < mesh.hexes(); ++h)
@@ -222,26 +251,52 @@ Index mark_folded(HexMesh& mesh, const std::vector<Vec3>& trial, const std::vect
   return folded;
 }
 
+// after[h] again for the hexes around the marked vertices (mesh.V holds the trial).
+void update_around(const HexMesh& mesh, const VertexHexes& vh,
+                   const std::vector<std::uint8_t>& marked, std::vector<double>& after) {
+  std::vector<Index> hexes;
+  for (size_t v = 0; v < marked.size(); ++v)
+    if (marked[v])
+      hexes.insert(hexes.end(), vh.hex.begin() + std::ptrdiff_t(vh.start[v]),
+                   vh.hex.begin() + std::ptrdiff_t(vh.start[v + 1]));
+  std::sort(hexes.begin(), hexes.end());
+  hexes.erase(std::unique(hexes.begin(), hexes.end()), hexes.end());
+  const std::ptrdiff_t n = std::ptrdiff_t(hexes.size());
+#pragma omp parallel for schedule(static) if (n >= 4096)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    after[size_t(hexes[size_t(i)])] = min_scaled_jacobian(mesh, hexes[size_t(i)]);
+}
+
 // The step x_i ← x_i + t_i d_i with t_i = 1, halved on the vertices of every hex it would
 // fold, kMaxHalvings times, then 0 there (a hex whose corners do not move is as valid as
-// before): local, so one hard place does not hold the whole grid back. Records the steps
-// taken in `state` (a held vertex's factor is left alone: cutting it kept vertices that
-// were blocked early, while their neighbours had not moved yet, slow for the rest of the
-// run). Returns the vertices held in place.
+// before): local, so one hard place does not hold the whole grid back. After the first
+// round only the hexes around the vertices whose t changed are measured again. Records the
+// steps taken in `state` (a held vertex's factor is left alone: cutting it kept vertices
+// that were blocked early, while their neighbours had not moved yet, slow for the rest of
+// the run). Returns the vertices held in place.
 Index fold_free_step(Springs& s, HexMesh& mesh, const std::vector<Vec3>& d, PicardState& state,
                      RelocationReport& report) {
-  put_positions(s.x, mesh);
-  const std::vector<double> before = min_scaled_jacobians(mesh);
+  if (state.quality.empty()) {
+    put_positions(s.x, mesh);
+    state.quality = min_scaled_jacobians(mesh);
+  }
+  const std::vector<double> before = std::move(state.quality);
   const size_t nv = s.x.size();
   std::vector<double> t(nv, 1.0);
   std::vector<std::uint8_t> marked(nv, 0);
   std::vector<Vec3> trial(nv);
-  for (int round = 0;; ++round) {
-    for (size_t i = 0; i < nv; ++i) trial[i] = s.x[i] + t[i] * d[i];
-    if (mark_folded(mesh, trial, before, marked) == 0) break;
+  for (size_t i = 0; i < nv; ++i) trial[i] = s.x[i] + d[i];
+  put_positions(trial, mesh);
+  std::vector<double> after = min_scaled_jacobians(mesh);
+  for (int round = 0; mark_folded(mesh, before, after, marked) > 0; ++round) {
     ++report.step_halvings;
     for (size_t i = 0; i < nv; ++i)
-      if (marked[i]) t[i] = round < kMaxHalvings ? t[i] / 2 : 0.0;
+      if (marked[i]) {
+        t[i] = round < kMaxHalvings ? t[i] / 2 : 0.0;
+        trial[i] = s.x[i] + t[i] * d[i];
+        mesh.V.row(Index(i)) = trial[i].transpose();
+      }
+    update_around(mesh, s.vertex_hexes, marked, after);
   }
   Index held = 0;
   for (size_t i = 0; i < nv; ++i) {
@@ -250,6 +305,7 @@ Index fold_free_step(Springs& s, HexMesh& mesh, const std::vector<Vec3>& d, Pica
     held += t[i] == 0 && d[i] != Vec3::Zero();
   }
   s.x.swap(trial);
+  state.quality = std::move(after);
   return held;
 }
 
@@ -271,12 +327,13 @@ Index blended_vertices(const PicardState& state) {
 // Picard iteration on Eq. 5's fixed point: at the current positions the stiffnesses,
 // evened out where earlier steps had to be cut (spring_blend.hpp), the frozen-stiffness
 // systems solved (frozen_springs.hpp), a damped step towards their solution as far as no
-// hex folds; until no vertex moves by more than the tolerance.
-void picard_iterations(Springs& s, HexMesh& mesh, RelocationReport& report) {
+// hex folds; until no vertex moves by more than `tolerance` (report.converged) or
+// `max_iterations` solves.
+void picard_iterations(Springs& s, HexMesh& mesh, PicardState& state, double tolerance,
+                       int max_iterations, RelocationReport& report) {
   const size_t nv = s.x.size();
-  PicardState state(nv);
-  const double inner = kInnerFraction * s.options.tolerance;
-  while (report.iterations < s.options.max_iterations) {
+  const double inner = kInnerFraction * tolerance;
+  while (report.iterations < max_iterations) {
     update_stiffness(s, report);
     const std::vector<double> h = mean_edge_lengths(s.adj, s.x);
     report.equilibrium_residual = equilibrium_residual(s.adj, s.stiffness, s.free_axes, h, s.x);
@@ -284,7 +341,8 @@ void picard_iterations(Springs& s, HexMesh& mesh, RelocationReport& report) {
     const std::vector<double> k = blended_stiffness(s.edges, s.stiffness, state.blend);
     std::vector<Vec3> y = s.x;
     const FrozenSolveReport solve =
-        solve_frozen_springs(s.adj, k, s.free_axes, h, inner, kMaxLinearIterations, y);
+        solve_frozen_springs(s.adj, k, s.free_axes, h, inner, kMaxLinearIterations, y,
+                             s.options.multigrid && s.lattice ? &*s.lattice : nullptr);
     report.linear_iterations += solve.iterations;
     const std::vector<Vec3> d = damped_displacements(s, y, state);
     const Index held = fold_free_step(s, mesh, d, state, report);
@@ -294,11 +352,79 @@ void picard_iterations(Springs& s, HexMesh& mesh, RelocationReport& report) {
     report.history.push_back(report.max_relative_move);
     report.held_vertices += held;
     report.blended_vertices = blended_vertices(state);
-    if (report.max_relative_move <= s.options.tolerance) {
+    if (report.max_relative_move <= tolerance) {
       report.converged = true;
       return;
     }
   }
+}
+
+// A lattice level's state handed to the next finer one: its positions and blends.
+struct LevelResult {
+  Cells cells{};
+  std::vector<Vec3> x;
+  std::vector<double> blend;
+};
+
+// Starts a lattice's iteration from the coarser level's result: its positions and
+// blends interpolated (lattice.hpp), the vertices moved there as far as no hex folds
+// (fold_free_step; the cuts raise the blends at the first solve as any cut does).
+void start_from_coarser(Springs& s, HexMesh& mesh, const Cells& cells, const LevelResult& coarser,
+                        PicardState& state, RelocationReport& report) {
+  std::vector<Vec3> target = resample_lattice(coarser.x, coarser.cells, cells);
+  snap_to_box(mesh, target);
+  std::vector<Vec3> d(s.x.size());
+  for (size_t i = 0; i < d.size(); ++i) d[i] = target[i] - s.x[i];
+  fold_free_step(s, mesh, d, state, report);
+  std::fill(state.last_step.begin(), state.last_step.end(), Vec3::Zero());
+  state.blend = resample_lattice(coarser.blend, coarser.cells, cells);
+}
+
+// The nested start: Picard on each coarser lattice over the mesh's box (its start the
+// fine start resampled, then the coarser level's result), to kCoarseTolerance × the
+// tolerance; each level's solves, CG iterations and time in report.levels.
+LevelResult coarse_levels(const Springs& fine, const HexMesh& mesh, const std::vector<Cells>& cells,
+                          RelocationReport& report) {
+  LevelResult result;
+  for (size_t l = 0; l + 1 < cells.size(); ++l) {
+    Stopwatch clock;
+    HexMesh coarse = overlay_grid(mesh.box, cells[l][0], cells[l][1], cells[l][2]);
+    Springs s = springs_of(coarse, fine.field, fine.options);
+    s.x = resample_lattice(fine.x, cells.back(), cells[l]);
+    snap_to_box(coarse, s.x);
+    PicardState state(s.x.size());
+    RelocationReport level;
+    if (l > 0) start_from_coarser(s, coarse, cells[l], result, state, level);
+    picard_iterations(s, coarse, state, kCoarseTolerance * fine.options.tolerance,
+                      fine.options.max_iterations, level);
+    report.levels.push_back({cells[l], level.iterations, level.linear_iterations, level.converged,
+                             level.max_relative_move, clock.seconds()});
+    report.linear_iterations += level.linear_iterations;
+    report.metric_queries += level.metric_queries;
+    report.query_seconds += level.query_seconds;
+    result = {cells[l], std::move(s.x), std::move(state.blend)};
+  }
+  return result;
+}
+
+// Picard on the mesh, from the nested start when the mesh is a lattice and
+// options.levels allows coarser ones (lattice.hpp).
+void picard_relocation(Springs& s, HexMesh& mesh, RelocationReport& report) {
+  PicardState state(s.x.size());
+  const std::optional<Cells>& fine = s.lattice;
+  if (fine) {
+    const std::vector<Cells> cells = lattice_levels(*fine, s.options.levels, kMinLevelCells);
+    if (cells.size() > 1) {
+      const LevelResult coarser = coarse_levels(s, mesh, cells, report);
+      start_from_coarser(s, mesh, *fine, coarser, state, report);
+    }
+  }
+  Stopwatch clock;
+  const std::int64_t cg_before = report.linear_iterations;
+  picard_iterations(s, mesh, state, s.options.tolerance, s.options.max_iterations, report);
+  if (!report.levels.empty())
+    report.levels.push_back({*fine, report.iterations, report.linear_iterations - cg_before,
+                             report.converged, report.max_relative_move, clock.seconds()});
 }
 
 }  // namespace
@@ -320,7 +446,7 @@ RelocationReport relocate(HexMesh& mesh, const metric::MetricField& field, const
   if (options.solver == Solver::jacobi)
     jacobi_iterations(s, report);
   else
-    picard_iterations(s, mesh, report);
+    picard_relocation(s, mesh, report);
   for (Index i = 0; i < nv; ++i) mesh.V.row(i) = s.x[size_t(i)].transpose();
   report.seconds = total.seconds();
   return report;

@@ -14,6 +14,14 @@
 //    bisected onto it) and only as far as no hex that was valid folds; repeat until no
 //    vertex's step exceeds the tolerance. Tens to a hundred solves where Jacobi needs
 //    thousands of sweeps (doc/hexmesh.md, "Solving Eq. 5").
+//    On the overlay grid (a lattice) it starts from the equilibrium of the lattice with
+//    half the cells per axis, itself started from the next coarser (options.levels,
+//    hexmesh/lattice.hpp): the stiffness is the metric's density along an edge, so the
+//    coarse equilibrium samples the fine one's map where the coarse lattice resolves the
+//    metric, and the fine iteration starts near it instead of at the uniform grid.
+//    There the conjugate gradients
+//    are also preconditioned by a multigrid cycle on the lattice (options.multigrid,
+//    hexmesh/lattice_multigrid.hpp) instead of the diagonal.
 //  - jacobi: Tchon's sweep, every new position from the previous iteration's positions.
 //    Where k_ij changes with x_i faster than Eq. 5 at ω can follow, the vertex rocks back
 //    and forth: each vertex has its own ω, halved (down to ω/64) whenever its move turns
@@ -27,6 +35,7 @@
 // (Picard: times the CG iterations of the solve).
 // Memory: about 200 bytes per vertex (positions twice, metrics, adjacency, edge
 // stiffness) for a grid; Picard adds the CG vectors and step state, about 250 more.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -35,6 +44,16 @@
 #include "metric/field.hpp"
 
 namespace octometric::hexmesh {
+
+/// One lattice of the Picard solver's nested start (the last: the mesh itself).
+struct LevelReport {
+  std::array<Index, 3> cells{};        ///< cells per axis
+  int solves = 0;                      ///< frozen solves on it
+  std::int64_t linear_iterations = 0;  ///< their CG iterations
+  bool converged = false;              ///< to its tolerance (coarse: 10 × hex.tolerance)
+  double max_relative_move = 0;        ///< of its last solve
+  double seconds = 0;
+};
 
 struct RelocationReport {
   Solver solver = Solver::picard;  ///< options.solver
@@ -50,6 +69,10 @@ struct RelocationReport {
   std::int64_t held_vertices = 0;      ///< Picard: vertex steps given up (held) to keep hexes valid
   /// Picard: vertices whose springs were evened out at the end (α > 0, spring_blend.hpp).
   Index blended_vertices = 0;
+  /// Picard on a lattice with options.levels ≠ 1: the coarser lattices solved first,
+  /// coarsest first, then the mesh's own (iterations, history and the counts above are the
+  /// mesh's; linear_iterations, metric_queries and the times include the coarse levels).
+  std::vector<LevelReport> levels;
   double seconds = 0;        ///< total, adjacency build included
   double setup_seconds = 0;  ///< edges and adjacency
   double query_seconds = 0;  ///< in MetricField queries (the whole edge pass with

@@ -92,6 +92,22 @@ void record_refinement(Summary& summary, const hexmesh::RefineReport& r) {
   summary.set("hex.refinement.steps", steps);
 }
 
+}  // namespace
+
+nlohmann::json relocation_levels_json(const hexmesh::RelocationReport& report) {
+  nlohmann::json levels = nlohmann::json::array();
+  for (const auto& l : report.levels)
+    levels.push_back({{"cells", std::vector<Index>(l.cells.begin(), l.cells.end())},
+                      {"solves", l.solves},
+                      {"linear_iterations", l.linear_iterations},
+                      {"converged", l.converged},
+                      {"max_relative_move", l.max_relative_move},
+                      {"seconds", l.seconds}});
+  return levels;
+}
+
+namespace {
+
 void record_relocation(Summary& summary, const hexmesh::RelocationReport& rel) {
   summary.set("hex.solver", hexmesh::to_string(rel.solver));
   summary.set("hex.relax_iterations", rel.iterations);
@@ -103,6 +119,7 @@ void record_relocation(Summary& summary, const hexmesh::RelocationReport& rel) {
   summary.set("hex.converged", rel.converged);
   summary.set("hex.max_relative_move", rel.max_relative_move);
   summary.set("hex.relocation_history", rel.history);
+  summary.set("hex.relocation_levels", relocation_levels_json(rel));
   summary.set("hex.metric_queries", rel.metric_queries);
   summary.set("hex.vertex_updates", rel.vertex_updates);
   summary.set("hex.degenerate_edges", rel.degenerate_edges);

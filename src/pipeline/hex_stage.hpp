@@ -6,6 +6,7 @@
 // relocation, and how the inside count compares with the hexes the field predicts (and
 // with hex.target-elements). Records "hex.*", "timing.hex*_s" and memory.hex_peak_rss_mb.
 #include <array>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "core/summary.hpp"
@@ -49,6 +50,10 @@ struct HexStage {
   void record(Summary& summary) const;
   void log() const;
 };
+
+/// The relocation's nested-start levels (RelocationReport::levels) as a JSON array:
+/// cells, solves, linear_iterations, converged, max_relative_move, seconds per lattice.
+nlohmann::json relocation_levels_json(const hexmesh::RelocationReport& report);
 
 /// The stage on `field` for the solid whose prepared surface `bvh` holds and whose
 /// bounding box is `solid` (the grid covers it padded by options.hex.margin cells).

@@ -35,6 +35,8 @@ nlohmann::json hex_figures(const nlohmann::json& summary) {
   nlohmann::json h = summary["hex"];
   if (h.contains("refinement"))
     for (auto& step : h["refinement"]["steps"]) step.erase("seconds");
+  if (h.contains("relocation_levels"))
+    for (auto& level : h["relocation_levels"]) level.erase("seconds");
   return h;
 }
 

@@ -16,6 +16,7 @@
 #include "core/log.hpp"
 #include "hexmesh/build_edges.hpp"
 #include "hexmesh/interior.hpp"
+#include "hexmesh/lattice.hpp"
 #include "hexmesh/mesh_stats.hpp"
 #include "hexmesh/overlay_grid.hpp"
 #include "hexmesh/quality.hpp"
@@ -360,4 +361,42 @@ TEST_CASE(
   CHECK(r.blended_vertices < mesh.vertices() / 2);
   CHECK(mesh_stats(mesh, {}, &field).inverted == 0);
   CHECK(on_their_faces(mesh));
+}
+
+TEST_CASE(
+    "hexmesh: relocate — Picard's nested start reaches the grid's own fixed point in fewer "
+    "solves on it") {
+  // 16³ and 20³ grids: one coarser lattice (8³, 10³) solved first, then the grid.
+  const Index n = GENERATE(16, 20);
+  const auto plane = graded_field(n);
+  const auto rotating = field_of(4, [](const Vec3& c) {
+    const double h = 0.03 + 0.08 * (c - Vec3(0.3, 0.6, 0.4)).norm();
+    const Mat3 R = Eigen::AngleAxisd(c.x(), Vec3::UnitZ()).toRotationMatrix();
+    return Metric::from_sizes(R, h, 1.5 * h, 0.8 * h);
+  });
+  for (const auto* field : {&plane, &rotating}) {
+    HexMesh nested = overlay_grid(unit_box(), n), single = nested;
+    Options o;
+    o.tolerance = 1e-7;
+    o.max_iterations = 2000;
+    const RelocationReport rn = relocate(nested, *field, o);
+    o.levels = 1;
+    const RelocationReport rs = relocate(single, *field, o);
+    const double gap = (nested.V - single.V).rowwise().norm().maxCoeff() * double(n);
+    INFO(n << "^3, " << (field == &plane ? "graded plane" : "rotating metric") << ": nested "
+           << rn.iterations << " solves on the grid after " << rn.levels.front().solves
+           << " on the coarse one, single " << rs.iterations << "; gap " << gap << " of a cell");
+    REQUIRE(rn.levels.size() == 2);
+    CHECK(rn.levels[0].cells == Cells{n / 2, n / 2, n / 2});
+    CHECK(rn.levels[1].cells == Cells{n, n, n});
+    CHECK(rn.levels[1].solves == rn.iterations);
+    CHECK(rn.levels[0].solves > 0);
+    CHECK(rs.levels.empty());
+    CHECK(rn.converged);
+    CHECK(rs.converged);
+    CHECK(gap < 1e-3);
+    CHECK(rn.iterations < rs.iterations);
+    CHECK(on_their_faces(nested));
+    CHECK(mesh_stats(nested, {}, field).inverted == 0);
+  }
 }

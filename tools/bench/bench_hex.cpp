@@ -14,9 +14,10 @@
 //             [--max-iterations K (500)] [--jacobi-iterations K (3000)]
 //             [--solvers picard,jacobi] [--relax W] [--tolerance T]
 //             [--length-intervals K] [--interpolation cell|log-euclidean] [--margin M]
+//             [--levels K] [--multigrid true|false]
 //             [--gradation G (the case's metric.gradation)]
 //             [--quick] [--out FILE (bench_hex.json)]
-// (the --relax ... --margin values default to hexmesh::Options')
+// (the --relax ... --multigrid values default to hexmesh::Options')
 // --quick: grids 30, timing 3 iterations, both caps 50, case cases/wj-wide unless
 // --case is given (a check that the driver works, not a measurement).
 #include <omp.h>
@@ -42,6 +43,7 @@
 #include "hexmesh/relocate.hpp"
 #include "in_child.hpp"
 #include "pipeline/driver.hpp"
+#include "pipeline/hex_stage.hpp"
 #include "surface/read_stl.hpp"
 
 using namespace octometric;
@@ -101,7 +103,8 @@ json relocation_json(const hexmesh::RelocationReport& r) {
             {"metric_queries", r.metric_queries},
             {"vertex_updates", r.vertex_updates},
             {"degenerate_edges", r.degenerate_edges},
-            {"frozen_updates", r.frozen_updates}};
+            {"frozen_updates", r.frozen_updates},
+            {"levels", pipeline::relocation_levels_json(r)}};
   if (r.iterations > 0) {
     j["s_per_iteration"] = loop_s / r.iterations;
     j["vertex_updates_per_s"] = double(r.vertex_updates) / loop_s;
@@ -307,6 +310,10 @@ int main(int argc, char** argv) {
       settings.hex.length_intervals = std::stoi(value);
     } else if (key == "--interpolation") {
       settings.hex.interpolation = hexmesh::parse_interpolation(value);
+    } else if (key == "--levels") {
+      settings.hex.levels = std::stoi(value);
+    } else if (key == "--multigrid") {
+      settings.hex.multigrid = value == "true" || value == "1";
     } else if (key == "--margin") {
       settings.hex.margin = std::stod(value);
     } else if (key == "--gradation") {
@@ -345,7 +352,9 @@ int main(int argc, char** argv) {
                            {"tolerance", settings.hex.tolerance},
                            {"length_intervals", settings.hex.length_intervals},
                            {"interpolation", hexmesh::to_string(settings.hex.interpolation)},
-                           {"margin", settings.hex.margin}};
+                           {"margin", settings.hex.margin},
+                           {"levels", settings.hex.levels},
+                           {"multigrid", settings.hex.multigrid}};
   report["hardware_threads"] = int(sysconf(_SC_NPROCESSORS_ONLN));
   try {
     report["metric"] = in_child([&] { return build_metric(input, inv.options, scratch); });
