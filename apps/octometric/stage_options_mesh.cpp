@@ -66,6 +66,9 @@ void add_hex_relocation_options(po::options_description& d, hexmesh::Options& o)
                   "picard on the overlay grid: lattices of the nested start, the grid "
                   "included, each with half the cells per axis of the next (0: as many as keep "
                   "8 cells per axis; 1: the grid alone)");
+  d.add_options()("hex.quality-floor", value_of(o.quality_floor),
+                  "picard: no step takes a hex's smallest scaled Jacobian below this (or below "
+                  "its value before the step, if lower; 0: only no hex folds), in [0, 1)");
   d.add_options()("hex.multigrid", flag_of(o.multigrid),
                   "picard on the overlay grid: precondition its linear systems by a multigrid "
                   "cycle on the grid's lattice (false: by their diagonal)");

@@ -97,6 +97,9 @@ struct Options {
   /// Picard on the overlay grid: lattices of the nested start, the grid included (0: as
   /// many as keep 8 cells on every axis, halving the cells per axis; 1: the grid alone).
   int levels = 0;
+  /// Picard: no step takes a hex's smallest scaled Jacobian below min(this, its value
+  /// before the step) (0: only no hex folds), in [0, 1).
+  double quality_floor = 0.1;
   /// Picard on the overlay grid: the frozen systems preconditioned by a multigrid V-cycle
   /// on the lattice (lattice_multigrid.hpp); false, or any other mesh: the diagonal.
   bool multigrid = true;

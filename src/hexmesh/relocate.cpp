@@ -238,13 +238,16 @@ std::vector<Vec3> damped_displacements(const Springs& s, const std::vector<Vec3>
 }
 
 // Marks the corners of the hexes valid at the start of the step (scaled Jacobian > 0 in
-// `before`) that are not in `after`; returns how many hexes.
+// `before`) that the step folds or takes below min(floor, their scaled Jacobian before);
+// returns how many hexes.
 Index mark_folded(const HexMesh& mesh, const std::vector<double>& before,
-                  const std::vector<double>& after, std::vector<std::uint8_t>& marked) {
+                  const std::vector<double>& after, double floor,
+                  std::vector<std::uint8_t>& marked) {
   std::fill(marked.begin(), marked.end(), 0);
   Index folded = 0;
   for (Index h = 0; h < mesh.hexes(); ++h)
-    if (before[size_t(h)] > 0 && !(after[size_t(h)] > 0)) {
+    if (before[size_t(h)] > 0 &&
+        !(after[size_t(h)] > 0 && after[size_t(h)] >= std::min(floor, before[size_t(h)]))) {
       ++folded;
       for (int c = 0; c < 8; ++c) marked[size_t(mesh.H(h, c))] = 1;
     }
@@ -268,8 +271,9 @@ void update_around(const HexMesh& mesh, const VertexHexes& vh,
 }
 
 // The step x_i ← x_i + t_i d_i with t_i = 1, halved on the vertices of every hex it would
-// fold, kMaxHalvings times, then 0 there (a hex whose corners do not move is as valid as
-// before): local, so one hard place does not hold the whole grid back. After the first
+// fold or take below options.quality_floor (mark_folded), kMaxHalvings times, then 0 there
+// (a hex whose corners do not move is as good as before): local, so one hard place does
+// not hold the whole grid back. After the first
 // round only the hexes around the vertices whose t changed are measured again. Records the
 // steps taken in `state` (a held vertex's factor is left alone: cutting it kept vertices
 // that were blocked early, while their neighbours had not moved yet, slow for the rest of
@@ -288,7 +292,8 @@ Index fold_free_step(Springs& s, HexMesh& mesh, const std::vector<Vec3>& d, Pica
   for (size_t i = 0; i < nv; ++i) trial[i] = s.x[i] + d[i];
   put_positions(trial, mesh);
   std::vector<double> after = min_scaled_jacobians(mesh);
-  for (int round = 0; mark_folded(mesh, before, after, marked) > 0; ++round) {
+  const double floor = s.options.quality_floor;
+  for (int round = 0; mark_folded(mesh, before, after, floor, marked) > 0; ++round) {
     ++report.step_halvings;
     for (size_t i = 0; i < nv; ++i)
       if (marked[i]) {

@@ -219,6 +219,9 @@ void HexStage::record(Summary& summary) const {
   record_stats(summary, "", after);
   record_stats(summary, "_before", before);
   summary.set("hex.relax", o.relax);
+  summary.set("hex.levels", o.levels);
+  summary.set("hex.multigrid", o.multigrid);
+  summary.set("hex.quality_floor", o.quality_floor);
   record_relocation(summary, relocation);
   record_budget(summary, budget, o.target_elements, after.hexes);
   summary.set("timing.hex_grid_s", grid_s);

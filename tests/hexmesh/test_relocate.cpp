@@ -400,3 +400,38 @@ TEST_CASE(
     CHECK(mesh_stats(nested, {}, field).inverted == 0);
   }
 }
+
+TEST_CASE("hexmesh: relocate — Picard keeps every hex above hex.quality-floor") {
+  // A thin slab tilted against the grid, sizes 0.001 across and 0.2 along in a background
+  // of 0.5: without a floor the equilibrium shears hexes to a scaled Jacobian below 0.3.
+  const auto field = field_of(5, [](const Vec3& c) {
+    const Vec3 n = Vec3(1, 0.7, 0.4).normalized();
+    const Vec3 r = c - Vec3(0.5, 0.5, 0.5);
+    if (std::abs(r.dot(n)) > 0.03) return Metric::from_sizes(Mat3::Identity(), 0.5, 0.5, 0.5);
+    Mat3 R;
+    R.col(0) = n;
+    R.col(1) = n.unitOrthogonal();
+    R.col(2) = n.cross(Vec3(R.col(1)));
+    return Metric::from_sizes(R, 0.001, 0.2, 0.2);
+  });
+  for (const double floor : {0.0, 0.3, 0.6}) {
+    HexMesh mesh = overlay_grid(unit_box(), 10);
+    Options o;
+    o.max_iterations = 500;
+    o.quality_floor = floor;
+    const RelocationReport r = relocate(mesh, field, o);
+    const auto q = min_scaled_jacobians(mesh);
+    const double worst = *std::min_element(q.begin(), q.end());
+    INFO("floor " << floor << ": " << r.iterations << " solves, worst scaled Jacobian " << worst);
+    CHECK(r.converged);
+    CHECK(r.step_halvings > 0);
+    CHECK(worst > 0);
+    CHECK(worst >= floor);
+    if (floor == 0) CHECK(worst < 0.3);  // so the floors above are what keeps the hexes
+  }
+  Options bad;
+  bad.quality_floor = 1;
+  CHECK_THROWS_AS(bad.validate(), BadOption);
+  bad.quality_floor = -0.1;
+  CHECK_THROWS_AS(bad.validate(), BadOption);
+}

@@ -14,7 +14,7 @@
 //             [--max-iterations K (500)] [--jacobi-iterations K (3000)]
 //             [--solvers picard,jacobi] [--relax W] [--tolerance T]
 //             [--length-intervals K] [--interpolation cell|log-euclidean] [--margin M]
-//             [--levels K] [--multigrid true|false]
+//             [--levels K] [--multigrid true|false] [--quality-floor Q]
 //             [--gradation G (the case's metric.gradation)]
 //             [--quick] [--out FILE (bench_hex.json)]
 // (the --relax ... --multigrid values default to hexmesh::Options')
@@ -312,6 +312,8 @@ int main(int argc, char** argv) {
       settings.hex.interpolation = hexmesh::parse_interpolation(value);
     } else if (key == "--levels") {
       settings.hex.levels = std::stoi(value);
+    } else if (key == "--quality-floor") {
+      settings.hex.quality_floor = std::stod(value);
     } else if (key == "--multigrid") {
       settings.hex.multigrid = value == "true" || value == "1";
     } else if (key == "--margin") {
@@ -354,7 +356,8 @@ int main(int argc, char** argv) {
                            {"interpolation", hexmesh::to_string(settings.hex.interpolation)},
                            {"margin", settings.hex.margin},
                            {"levels", settings.hex.levels},
-                           {"multigrid", settings.hex.multigrid}};
+                           {"multigrid", settings.hex.multigrid},
+                           {"quality_floor", settings.hex.quality_floor}};
   report["hardware_threads"] = int(sysconf(_SC_NPROCESSORS_ONLN));
   try {
     report["metric"] = in_child([&] { return build_metric(input, inv.options, scratch); });
