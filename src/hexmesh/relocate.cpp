@@ -273,11 +273,11 @@ void update_around(const HexMesh& mesh, const VertexHexes& vh,
 // The step x_i ← x_i + t_i d_i with t_i = 1, halved on the vertices of every hex it would
 // fold or take below options.quality_floor (mark_folded), kMaxHalvings times, then 0 there
 // (a hex whose corners do not move is as good as before): local, so one hard place does
-// not hold the whole grid back. After the first
-// round only the hexes around the vertices whose t changed are measured again. Records the
-// steps taken in `state` (a held vertex's factor is left alone: cutting it kept vertices
-// that were blocked early, while their neighbours had not moved yet, slow for the rest of
-// the run). Returns the vertices held in place.
+// not hold the whole grid back. After the first round only the hexes around the vertices
+// whose t changed are measured again. Records the steps taken in `state` (a held
+// vertex's factor is left alone: cutting it kept vertices that were blocked early, while
+// their neighbours had not moved yet, slow for the rest of the run). Returns the
+// vertices held in place.
 Index fold_free_step(Springs& s, HexMesh& mesh, const std::vector<Vec3>& d, PicardState& state,
                      RelocationReport& report) {
   if (state.quality.empty()) {
@@ -371,11 +371,12 @@ struct LevelResult {
   std::vector<double> blend;
 };
 
-// Starts a lattice's iteration from the coarser level's result: its positions and
+// Starts a lattice's iteration (s.lattice) from the coarser level's result: its positions and
 // blends interpolated (lattice.hpp), the vertices moved there as far as no hex folds
 // (fold_free_step; the cuts raise the blends at the first solve as any cut does).
-void start_from_coarser(Springs& s, HexMesh& mesh, const Cells& cells, const LevelResult& coarser,
-                        PicardState& state, RelocationReport& report) {
+void start_from_coarser(Springs& s, HexMesh& mesh, const LevelResult& coarser, PicardState& state,
+                        RelocationReport& report) {
+  const Cells& cells = *s.lattice;
   std::vector<Vec3> target = resample_lattice(coarser.x, coarser.cells, cells);
   snap_to_box(mesh, target);
   std::vector<Vec3> d(s.x.size());
@@ -399,7 +400,7 @@ LevelResult coarse_levels(const Springs& fine, const HexMesh& mesh, const std::v
     snap_to_box(coarse, s.x);
     PicardState state(s.x.size());
     RelocationReport level;
-    if (l > 0) start_from_coarser(s, coarse, cells[l], result, state, level);
+    if (l > 0) start_from_coarser(s, coarse, result, state, level);
     picard_iterations(s, coarse, state, kCoarseTolerance * fine.options.tolerance,
                       fine.options.max_iterations, level);
     report.levels.push_back({cells[l], level.iterations, level.linear_iterations, level.converged,
@@ -421,7 +422,7 @@ void picard_relocation(Springs& s, HexMesh& mesh, RelocationReport& report) {
     const std::vector<Cells> cells = lattice_levels(*fine, s.options.levels, kMinLevelCells);
     if (cells.size() > 1) {
       const LevelResult coarser = coarse_levels(s, mesh, cells, report);
-      start_from_coarser(s, mesh, *fine, coarser, state, report);
+      start_from_coarser(s, mesh, coarser, state, report);
     }
   }
   Stopwatch clock;
