@@ -21,8 +21,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
+# IOExodus brings in netCDF and HDF5, whose find modules try-compile C.
+enable_language(C)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry
-             FiltersCore)
+             IOExodus FiltersCore)
 
 # Warnings for our own targets only (VTK's and Eigen's headers come in as SYSTEM).
 add_library(octometric_warnings INTERFACE)

@@ -2,7 +2,8 @@
 """Render the interior hexes of a hex-stage run before and after relocation to a PNG:
 DIR/hex_interior_before.vtu (left) and DIR/hex_interior.vtu (right) side by side, each as
 its outer surface with the hex edges drawn, coloured by the cell array scaled_jacobian
-with one colour scale, seen from the same camera, each titled with its hex count.
+with one colour scale, seen from the same camera, each titled with its hex count. With
+--fit: DIR/hex_interior.vtu (left) and the body-fitted DIR/hex_mesh.vtu (right).
 
     xvfb-run -a /usr/bin/python3 tools/render_hex.py DIR OUT.png \
         [--range LO HI] [--azimuth DEG] [--elevation DEG] [--zoom Z] [--focus X Y Z] \
@@ -106,10 +107,14 @@ def main():
     ap.add_argument("--keep-below", nargs=2, metavar=("AXIS", "VALUE"))
     ap.add_argument("--title", default=None)
     ap.add_argument("--size", nargs=2, type=int, default=[1500, 660])
+    ap.add_argument("--fit", action="store_true",
+                    help="right: the body-fitted mesh hex_mesh.vtu (hex.fit), left: the "
+                         "relocated interior hexes it was built from")
     args = ap.parse_args()
 
-    grids = [read_grid(os.path.join(args.dir, f))
-             for f in ("hex_interior_before.vtu", "hex_interior.vtu")]
+    files = (("hex_interior.vtu", "hex_mesh.vtu") if args.fit
+             else ("hex_interior_before.vtu", "hex_interior.vtu"))
+    grids = [read_grid(os.path.join(args.dir, f)) for f in files]
     counts = [g.GetNumberOfCells() for g in grids]
     shown = grids
     if args.keep_below:
@@ -165,15 +170,23 @@ def main():
         ren.AddActor(actor)
         sj = grids[k].GetCellData().GetArray("scaled_jacobian").GetRange()
         stats = ""
-        if hex_summary:
-            suffix = "_before" if k == 0 else ""
-            mean = hex_summary.get("mean_scaled_jacobian" + suffix)
-            if mean is not None:
-                stats = f", mean {mean:.3f}"
-        when = "before relocation" if k == 0 else (
-            f"after relocation ({iterations} iterations)" if iterations is not None
-            else "after relocation")
-        labels.append(f"{when}: {count:,} hexes inside\n"
+        fit_summary = summary.get("hexfit", {})
+        if args.fit:
+            source = hex_summary if k == 0 else fit_summary
+            mean = source.get("mean_scaled_jacobian")
+        else:
+            mean = hex_summary.get("mean_scaled_jacobian" + ("_before" if k == 0 else ""))
+        if mean is not None:
+            stats = f", mean {mean:.3f}"
+        if args.fit:
+            when = ("relocated overlay grid: inside" if k == 0
+                    else "body-fitted mesh (core + buffer layer)")
+        else:
+            when = "before relocation" if k == 0 else (
+                f"after relocation ({iterations} iterations)" if iterations is not None
+                else "after relocation")
+        what = "hexes inside" if not args.fit or k == 0 else "hexes"
+        labels.append(f"{when}: {count:,} {what}\n"
                       f"scaled Jacobian min {sj[0]:.3f}{stats}")
         renderers.append(ren)
         win.AddRenderer(ren)

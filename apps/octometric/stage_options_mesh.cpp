@@ -87,6 +87,18 @@ void add_hex_measurement_options(po::options_description& d, hexmesh::Options& o
                   "corners)");
 }
 
+// The body-fitted mesh built from the inside hexes.
+void add_hex_fit_options(po::options_description& d, hexmesh::Options& o) {
+  d.add_options()("hex.fit", flag_of(o.fit),
+                  "build the body-fitted hex mesh (hex_mesh.vtu, .msh, .exo): the inside hexes "
+                  "as a manifold core, a pillowed buffer layer projected onto the surface with "
+                  "its sharp features, untangled and optimised to the metric");
+  d.add_options()("hex.fit-buffer-fraction", value_of(o.fit_buffer_fraction),
+                  "how far the buffer layer's inner vertices move into the core, in (0, 1)");
+  d.add_options()("hex.fit-max-iterations", value_of(o.fit_max_iterations),
+                  "cap on the iterations of each optimisation phase of the body-fitted mesh");
+}
+
 // TetGen's quality bound and the sizes it meshes at.
 void add_tet_quality_options(po::options_description& d, tetmesh::Options& o) {
   d.add_options()("tet.radius-edge", value_of(o.radius_edge),
@@ -118,6 +130,7 @@ void add_hex_options(po::options_description& d, hexmesh::Options& o) {
   add_hex_dicing_options(d, o);
   add_hex_relocation_options(d, o);
   add_hex_measurement_options(d, o);
+  add_hex_fit_options(d, o);
 }
 
 void add_tet_options(po::options_description& d, tetmesh::Options& o) {

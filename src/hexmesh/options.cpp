@@ -75,6 +75,9 @@ void Options::validate() const {
   if (!(max_iterations >= 0)) bad("max-iterations", max_iterations, ">= 0");
   if (levels < 0) bad("levels", levels, ">= 0");
   if (!(quality_floor >= 0 && quality_floor < 1)) bad("quality-floor", quality_floor, "in [0, 1)");
+  if (!(fit_buffer_fraction > 0 && fit_buffer_fraction < 1))
+    bad("fit-buffer-fraction", fit_buffer_fraction, "in (0, 1)");
+  if (fit_max_iterations < 1) bad("fit-max-iterations", fit_max_iterations, ">= 1");
   if (!(length_intervals >= 1 && length_intervals <= kMaxIntervals))
     bad("length-intervals", length_intervals, "in [1, " + std::to_string(kMaxIntervals) + "]");
 }

@@ -113,6 +113,15 @@ struct Options {
   // --- the interior
   InsideTest inside = InsideTest::centroid;
 
+  // --- the body-fitted mesh (body_fit.hpp)
+  /// After the relocation, build the body-fitted mesh from the inside hexes: core, buffer
+  /// layer, projection onto the surface, untangling and optimisation.
+  bool fit = false;
+  /// pillow()'s fraction for the buffer layer, in (0, 1).
+  double fit_buffer_fraction = 0.5;
+  /// Cap on each optimisation phase's iterations (untangling, then smoothing).
+  int fit_max_iterations = 200;
+
   /// The hex stage was asked for (grid, grid_from_field, refine or target_elements set):
   /// `octometric run` goes on to it.
   bool requested() const {

@@ -8,6 +8,7 @@
 #include "core/disjoint_sets.hpp"
 #include "core/error.hpp"
 #include "hexmesh/quality.hpp"
+#include "hexmesh/vertex_hexes.hpp"
 
 namespace octometric::hexmesh {
 namespace {
@@ -32,24 +33,6 @@ struct Plan {
   std::vector<Vec3> copy_position;   // per copy
   std::vector<SurfaceQuad> surface;  // in quad order
 };
-
-// Vertex → hexes around it (CSR).
-struct VertexHexes {
-  std::vector<Index> offset, hexes;
-};
-
-VertexHexes vertex_hexes(const HexMesh& mesh) {
-  VertexHexes vh;
-  vh.offset.assign(size_t(mesh.vertices()) + 1, 0);
-  for (Index h = 0; h < mesh.hexes(); ++h)
-    for (int c = 0; c < 8; ++c) ++vh.offset[size_t(mesh.H(h, c)) + 1];
-  for (size_t v = 0; v < size_t(mesh.vertices()); ++v) vh.offset[v + 1] += vh.offset[v];
-  vh.hexes.resize(size_t(vh.offset.back()));
-  std::vector<Index> fill(vh.offset.begin(), vh.offset.end() - 1);
-  for (Index h = 0; h < mesh.hexes(); ++h)
-    for (int c = 0; c < 8; ++c) vh.hexes[size_t(fill[size_t(mesh.H(h, c))]++)] = h;
-  return vh;
-}
 
 int local_face(const HexFaces& faces, Index h, Index q) {
   for (int f = 0; f < 6; ++f)
@@ -218,7 +201,7 @@ std::vector<Index> inverted_at(const HexMesh& mesh, const HexMesh& out, const Pl
 }  // namespace
 
 PillowReport pillow(HexMesh& mesh, const std::vector<char>& shrink_set, double fraction,
-                    const std::vector<char>* growable) {
+                    const std::vector<char>* growable, bool repair) {
   if (!(fraction > 0 && fraction < 1)) {
     std::ostringstream s;
     s << "pillow fraction = " << fraction << ": must be in (0, 1)";
@@ -242,7 +225,8 @@ PillowReport pillow(HexMesh& mesh, const std::vector<char>& shrink_set, double f
     const Plan plan = plan_copies(mesh, faces, in_s, fraction);
     HexMesh out = apply_plan(mesh, plan);
     const std::vector<Index> bad = inverted_at(mesh, out, plan);
-    if (bad.empty()) {
+    if (bad.empty() || !repair) {
+      report.inverted_vertices = Index(bad.size());
       report.shrink_hexes = Index(plan.s_hexes.size());
       report.surface_quads = Index(plan.surface.size());
       report.new_vertices = Index(plan.copy_vertex.size());
@@ -254,13 +238,13 @@ PillowReport pillow(HexMesh& mesh, const std::vector<char>& shrink_set, double f
       mesh = std::move(out);
       break;
     }
-    if (around.offset.empty()) around = vertex_hexes(mesh);
+    if (around.start.empty()) around = vertex_hexes(mesh);
     // Decisions on the set as planned; the changes of one pass apply together (closing
     // adds hexes outside it, opening removes hexes of it: never the same hex).
     const std::vector<char> planned = in_s;
     for (Index v : bad) {
-      const Index* first = around.hexes.data() + around.offset[size_t(v)];
-      const Index* last = around.hexes.data() + around.offset[size_t(v) + 1];
+      const Index* first = around.hex.data() + around.start[size_t(v)];
+      const Index* last = around.hex.data() + around.start[size_t(v) + 1];
       bool can_close = false;
       for (const Index* h = first; h != last; ++h)
         if (!planned[size_t(*h)]) {

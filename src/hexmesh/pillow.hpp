@@ -46,21 +46,24 @@
 namespace octometric::hexmesh {
 
 struct PillowReport {
-  Index given = 0;               ///< hexes flagged by the caller
-  Index shrink_hexes = 0;        ///< hexes of the set pillowed (given + closed − opened)
-  Index closed_hexes = 0;        ///< hexes added to the set by closing
-  Index opened_hexes = 0;        ///< hexes taken out of it by opening
-  Index surface_quads = 0;       ///< = new hexes
-  Index new_vertices = 0;        ///< copies
-  Index split_vertices = 0;      ///< surface vertices with more than one copy (several fans)
+  Index given = 0;           ///< hexes flagged by the caller
+  Index shrink_hexes = 0;    ///< hexes of the set pillowed (given + closed − opened)
+  Index closed_hexes = 0;    ///< hexes added to the set by closing
+  Index opened_hexes = 0;    ///< hexes taken out of it by opening
+  Index surface_quads = 0;   ///< = new hexes
+  Index new_vertices = 0;    ///< copies
+  Index split_vertices = 0;  ///< surface vertices with more than one copy (several fans)
+  /// Vertices whose copies leave a changed hex folded (only without repair; else 0).
+  Index inverted_vertices = 0;
   std::vector<char> shrink_set;  ///< #H (before pillowing): the set pillowed
 };
 
 /// Pillows `mesh` around `shrink_set` (#H flags, nonzero = in S), copies moved by
 /// `fraction` ∈ (0, 1) (see above); `growable` (#H flags, or null for all): the hexes
 /// closing may add. An empty set changes nothing. Throws BadOption for a fraction out of
-/// range.
+/// range. Without `repair` the set is pillowed as given, neither closed nor opened, and the
+/// folded hexes are left to the caller (the body-fitted mesh's untangling).
 PillowReport pillow(HexMesh& mesh, const std::vector<char>& shrink_set, double fraction,
-                    const std::vector<char>* growable = nullptr);
+                    const std::vector<char>* growable = nullptr, bool repair = true);
 
 }  // namespace octometric::hexmesh

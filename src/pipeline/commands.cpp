@@ -127,6 +127,7 @@ void run_command(const std::filesystem::path& input, const std::filesystem::path
                          write_surface_vtp(out.file("surface.vtp"), *run.surface);
                          write_skeleton_vtu(out.file("skeleton.vtu"), octree, skeleton);
                          if (run.hex) write_hex_outputs(out, *run.hex);
+                         if (run.hexfit) write_hexfit_outputs(out, *run.hexfit);
                          if (exports) export_into(field, out, *exports, summary);
                        });
 }
@@ -137,8 +138,10 @@ void hex_command(const std::filesystem::path& field_path, const std::filesystem:
   const Stopwatch total;
   const PipelineRun run =
       run_on_saved_field(field_path, surface_path, Stage::hex, options, summary);
-  write_and_finish(out_dir, summary, surface_path, total,
-                   [&](OutputDirectory& out) { write_hex_outputs(out, *run.hex); });
+  write_and_finish(out_dir, summary, surface_path, total, [&](OutputDirectory& out) {
+    write_hex_outputs(out, *run.hex);
+    if (run.hexfit) write_hexfit_outputs(out, *run.hexfit);
+  });
 }
 
 void tet_command(const std::filesystem::path& input, const std::filesystem::path& field_path,

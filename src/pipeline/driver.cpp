@@ -147,6 +147,17 @@ HexStage hex_stage_of(PipelineRun& run, const PipelineOptions& options, Summary&
   return run_hex_stage(run.field(), bvh, solid, options, budget);
 }
 
+// The body-fitted mesh; it needs a closed surface (the projection and the inside test).
+HexFitStage hexfit_stage_of(PipelineRun& run, const PipelineOptions& options, Summary& summary) {
+  const auto& surface = run.surface->surface;
+  if (surface.topology.open_edges > 0 || surface.topology.nonmanifold_edges > 0)
+    throw BadInput(run.source + ": --hex.fit: the surface is not closed (" +
+                   std::to_string(surface.topology.open_edges) + " open and " +
+                   std::to_string(surface.topology.nonmanifold_edges) +
+                   " non-manifold edges); a body-fitted mesh needs a closed solid");
+  return run_hexfit_stage(run.hex_field(), *run.hex, surface, bvh_of(run, summary), options);
+}
+
 }  // namespace
 
 std::string_view to_string(Stage stage) {
@@ -199,6 +210,8 @@ void continue_pipeline(PipelineRun& run, Stage last, const PipelineOptions& opti
     run_field_stages(run, consumer ? Stage::metric : last, options, summary);
   if (last == Stage::hex && !run.hex)
     report(run.hex.emplace(hex_stage_of(run, options, summary)), summary);
+  if (last == Stage::hex && options.hex.fit && !run.hexfit)
+    report(run.hexfit.emplace(hexfit_stage_of(run, options, summary)), summary);
   if (last == Stage::tet && !run.tet) report(run.tet.emplace(tet_stage_of(run, options)), summary);
 }
 

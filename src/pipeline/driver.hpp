@@ -20,6 +20,7 @@
 #include "core/summary.hpp"
 #include "metric/field.hpp"
 #include "pipeline/hex_stage.hpp"
+#include "pipeline/hexfit_stage.hpp"
 #include "pipeline/metric_stage.hpp"
 #include "pipeline/octree_stage.hpp"
 #include "pipeline/pipeline_options.hpp"
@@ -50,6 +51,7 @@ struct PipelineRun {
   /// The field the hex stage meshed when hex.target-elements scaled it (scale() recorded).
   std::optional<metric::MetricField> scaled_field;
   std::optional<HexStage> hex;
+  std::optional<HexFitStage> hexfit;  ///< with hex.fit, after the hex stage
   std::optional<TetStage> tet;
 
   /// The metric stage's field, or the saved one. Precondition: one of them is there.

@@ -2,6 +2,9 @@
 
 #include <numbers>
 
+#include "core/error.hpp"
+#include "io/write_hex_exodus.hpp"
+#include "io/write_hex_msh.hpp"
 #include "io/write_hex_vtu.hpp"
 #include "io/write_surface_vtp.hpp"
 #include "io/write_tet_vtu.hpp"
@@ -101,6 +104,39 @@ void write_hex_outputs(OutputDirectory& out, const HexStage& stage) {
   inside.values.assign(nb, 1.0);
   level.values.assign(before.level.begin(), before.level.end());
   io::write_hex_vtu(out.file("hex_interior_before.vtu"), before.V, before.H, {sj, inside, level});
+}
+
+// The hexes the untangling could not repair, as hexfit_inverted.vtu (kept although the run
+// fails: it shows where), then the failure.
+[[noreturn]] void fail_inverted(OutputDirectory& out, const HexFitStage& stage) {
+  const auto& fit = stage.fit;
+  std::vector<std::uint8_t> bad(fit.scaled_jacobian.size(), 0);
+  for (size_t h = 0; h < bad.size(); ++h) bad[h] = fit.scaled_jacobian[h] <= 0;
+  const hexmesh::HexSubmesh sub = hexmesh::extract_hexes(fit.mesh, bad, true);
+  const std::filesystem::path path = out.path() / "hexfit_inverted.vtu";
+  io::write_hex_vtu(path, sub.V, sub.H, {{"scaled_jacobian", 1, sub.scaled_jacobian, false}});
+  throw NumericalFailure(out.path().string() + ": the body-fitted mesh has " +
+                         std::to_string(stage.stats.inverted) +
+                         " hexes the untangling could not repair (they are in " + path.string() +
+                         "); no hex_mesh.* written");
+}
+
+void write_hexfit_outputs(OutputDirectory& out, const HexFitStage& stage) {
+  if (stage.stats.inverted > 0) fail_inverted(out, stage);
+  const auto& mesh = stage.fit.mesh;
+  const size_t nh = size_t(mesh.hexes());
+  io::CellField sj{"scaled_jacobian", 1, stage.fit.scaled_jacobian, false};
+  io::CellField layer{"layer", 1, std::vector<double>(nh), true};
+  io::CellField core{"core", 1, std::vector<double>(nh), true};
+  for (size_t h = 0; h < nh; ++h) {
+    layer.values[h] = stage.fit.layer[h];
+    core.values[h] = stage.fit.layer[h] == 0;
+  }
+  io::write_hex_vtu(out.file("hex_mesh.vtu"), mesh.V, mesh.H, {sj, layer, core});
+  const Quads boundary = hexmesh::boundary_quads(mesh);
+  const io::HexMeshData data{&mesh.V, &mesh.H, &boundary, {sj, layer, core}};
+  io::write_hex_msh(out.file("hex_mesh.msh"), data);
+  io::write_hex_exodus(out.file("hex_mesh.exo"), data);
 }
 
 void write_tet_outputs(OutputDirectory& out, const TetStage& stage) {

@@ -9,6 +9,7 @@
 #include "metric/field.hpp"
 #include "octree/build_octree.hpp"
 #include "pipeline/hex_stage.hpp"
+#include "pipeline/hexfit_stage.hpp"
 #include "pipeline/surface_stage.hpp"
 #include "pipeline/tet_stage.hpp"
 #include "skeleton/build_skeleton.hpp"
@@ -42,6 +43,9 @@ void write_metric_vtu(const std::filesystem::path& path, const octree::Octree& o
 /// relocation: stage.interior_before), all with cell data scaled_jacobian (Float64, the
 /// smallest corner value), inside (Int32, 0/1) and level (Int32, refinement level).
 void write_hex_outputs(OutputDirectory& out, const HexStage& stage);
+/// hex_mesh.vtu (cell data scaled_jacobian, layer, core), hex_mesh.msh (Gmsh 4.1) and
+/// hex_mesh.exo (Exodus II): the body-fitted mesh.
+void write_hexfit_outputs(OutputDirectory& out, const HexFitStage& stage);
 
 /// DIR/tets.vtu: the tets with cell data quality (mean ratio, 1 = regular),
 /// min_dihedral_deg, max_dihedral_deg, radius_edge, and point data target_size.

@@ -1,0 +1,108 @@
+#include "hexmesh/body_fit.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+#include "core/stopwatch.hpp"
+#include "hexmesh/extract_hexes.hpp"
+#include "hexmesh/quality.hpp"
+
+namespace octometric::hexmesh {
+namespace {
+
+Vec3 point(const HexMesh& mesh, Index v) {
+  return mesh.V.row(v).transpose();
+}
+
+HexMesh as_mesh(const HexSubmesh& sub) {
+  HexMesh m;
+  m.V = sub.V;
+  m.H = sub.H;
+  m.level.assign(size_t(sub.H.rows()), 0);
+  m.on_box.assign(size_t(sub.V.rows()), 0);
+  return m;
+}
+
+// After the projection: each copy of the buffer layer (a layer hex's corner k < 4) moves
+// by its original's (corner k + 4) projection, so the layer keeps its thickness and the
+// hexes their shape where the surface is near the core's boundary.
+void follow_projection(HexMesh& mesh, const std::vector<int>& layer, const Points& before) {
+  std::vector<char> moved(size_t(mesh.vertices()), 0);
+  for (Index h = 0; h < mesh.hexes(); ++h)
+    for (int k = 0; k < 4 && layer[size_t(h)] == 1; ++k) {
+      const Index copy = mesh.H(h, k), original = mesh.H(h, k + 4);
+      if (moved[size_t(copy)]) continue;
+      moved[size_t(copy)] = 1;
+      mesh.V.row(copy) += mesh.V.row(original) - before.row(original);
+    }
+}
+
+// M^(−1/2) of an SPD metric: R diag(h) Rᵀ with h the sizes.
+Mat3 inverse_sqrt(const metric::Metric& M) {
+  const metric::EigenDecomposition e = M.eigen();
+  Vec3 h;
+  for (int k = 0; k < 3; ++k) h[k] = 1 / std::sqrt(e.values[k]);
+  return e.vectors * h.asDiagonal() * e.vectors.transpose();
+}
+
+}  // namespace
+
+std::vector<Mat3> metric_targets(const HexMesh& mesh, const metric::MetricField& field,
+                                 metric::Interpolation how) {
+  std::vector<Vec3> centroids(size_t(mesh.hexes()));
+  for (Index h = 0; h < mesh.hexes(); ++h) {
+    Vec3 c = Vec3::Zero();
+    for (int k = 0; k < 8; ++k) c += point(mesh, mesh.H(h, k));
+    centroids[size_t(h)] = c / 8;
+  }
+  std::vector<metric::Metric> M(centroids.size());
+  field.metrics_at(centroids, M, how);
+  std::vector<Mat3> W(M.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t h = 0; h < std::ptrdiff_t(M.size()); ++h)
+    W[size_t(h)] = inverse_sqrt(M[size_t(h)]);
+  return W;
+}
+
+BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
+                 const metric::MetricField& field, const spatial::TriangleBVH& bvh,
+                 const FeatureSet& features, const PatchSurfaces* patches,
+                 const FitOptions& options) {
+  BodyFit fit;
+  Stopwatch clock;
+  std::vector<std::uint8_t> core(inside.size());
+  std::transform(inside.begin(), inside.end(), core.begin(), [](auto f) { return f ? 1 : 0; });
+  fit.core = repair_core(mesh, core);
+  if (fit.core.hexes == 0) throw BadInput("the body-fitted mesh: no hex is inside the solid");
+  fit.core_s = clock.seconds();
+
+  // The buffer: the core pillowed as it is; hexes the copies fold (an S-shaped fan on a
+  // staircase, a layer thinner than its quad's warp) are left to the untangling, as the
+  // projection's are.
+  clock.restart();
+  fit.mesh = as_mesh(extract_hexes(mesh, core));
+  fit.mesh.box = mesh.box;
+  const Index core_hexes = fit.mesh.hexes();
+  fit.buffer = pillow(fit.mesh, std::vector<char>(size_t(core_hexes), 1), options.buffer_fraction,
+                      nullptr, false);
+  fit.layer.assign(size_t(fit.mesh.hexes()), 1);
+  std::fill(fit.layer.begin(), fit.layer.begin() + core_hexes, 0);
+  fit.buffer_s = clock.seconds();
+
+  clock.restart();
+  const Points before = fit.mesh.V;
+  fit.boundary = fit_boundary(fit.mesh, bvh, features, patches);
+  follow_projection(fit.mesh, fit.layer, before);
+  fit.projection_s = clock.seconds();
+
+  clock.restart();
+  const SurfaceProjector projector(bvh, features, fit.boundary, patches);
+  fit.optimize =
+      optimize_hexes(fit.mesh, fit.boundary.role, &projector,
+                     metric_targets(fit.mesh, field, options.interpolation), options.optimize);
+  fit.optimize_s = clock.seconds();
+  fit.scaled_jacobian = min_scaled_jacobians(fit.mesh);
+  return fit;
+}
+
+}  // namespace octometric::hexmesh

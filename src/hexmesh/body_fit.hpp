@@ -1,0 +1,56 @@
+#pragma once
+// The body-fitted all-hex mesh from the relocated overlay mesh (doc/hexmesh.md,
+// "Body-fitted mesh"), one step per file:
+//  1. the core (core.hpp): the hexes inside, repaired to a 2-manifold boundary;
+//  2. the buffer layer: the core as a mesh of its own, pillowed (pillow.hpp) with every
+//     hex in the shrink set, so one layer of hexes lies under its whole boundary;
+//  3. projection (boundary_fit.hpp): the boundary onto the surface, sharp corners and
+//     curves captured; each copy of the buffer layer moves with its original, so the
+//     layer keeps its thickness (a core boundary vertex outside the solid takes the
+//     layer inward with it);
+//  4. untangling and optimisation (hex_optimize.hpp) with the metric as the target: each
+//     hex's ideal corner is W = M^(−1/2) at its centroid (a unit cube in the metric).
+#include <cstdint>
+#include <vector>
+
+#include "hexmesh/boundary_fit.hpp"
+#include "hexmesh/core.hpp"
+#include "hexmesh/hex_optimize.hpp"
+#include "hexmesh/pillow.hpp"
+#include "metric/field.hpp"
+#include "spatial/triangle_bvh.hpp"
+
+namespace octometric::hexmesh {
+
+struct FitOptions {
+  /// pillow()'s fraction for the buffer layer, in (0, 1).
+  double buffer_fraction = 0.5;
+  OptimizeOptions optimize;
+  /// Metric lookups of the targets.
+  metric::Interpolation interpolation = metric::Interpolation::log_euclidean;
+};
+
+struct BodyFit {
+  HexMesh mesh;                         ///< the body-fitted mesh (on_box all 0)
+  std::vector<int> layer;               ///< #H: 0 core, 1 buffer
+  std::vector<double> scaled_jacobian;  ///< #H: each hex's smallest corner value
+  CoreReport core;
+  PillowReport buffer;
+  BoundaryFit boundary;
+  OptimizeReport optimize;
+  double core_s = 0, buffer_s = 0, projection_s = 0, optimize_s = 0;
+};
+
+/// Steps 1–4 on the relocated overlay `mesh` whose inside hexes are `inside` (#H);
+/// `patches` (may be null) keep surface vertices to their patches (boundary_fit.hpp).
+/// Throws BadInput when no hex is inside.
+BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
+                 const metric::MetricField& field, const spatial::TriangleBVH& bvh,
+                 const FeatureSet& features, const PatchSurfaces* patches,
+                 const FitOptions& options);
+
+/// W = M^(−1/2) at each hex's centroid: the ideal corner (columns: its three edges).
+std::vector<Mat3> metric_targets(const HexMesh& mesh, const metric::MetricField& field,
+                                 metric::Interpolation how);
+
+}  // namespace octometric::hexmesh

@@ -1,0 +1,580 @@
+#include "hexmesh/hex_optimize.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/option_error.hpp"
+#include "core/stopwatch.hpp"
+#include "hexmesh/quality.hpp"
+#include "hexmesh/tmop_energy.hpp"
+#include "hexmesh/vertex_hexes.hpp"
+
+namespace octometric::hexmesh {
+namespace {
+
+constexpr OptionError bad{"optimize"};
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The three neighbours of each corner along the hex's edges, right-handed for a
+// positively oriented hex (the order of quality.cpp).
+constexpr int kCornerNeighbours[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
+                                         {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
+// Sample 8 is the hex centre; 4 ∂N_i/∂(ξ, η, ζ) there for the trilinear map with corner 0
+// at the reference origin, ξ toward corner 1, η toward 3, ζ toward 4.
+constexpr int kCentre = 8;
+constexpr int kCentreSign[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                                   {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+// A colour's vertices are updated in parallel only from this many (thread start-up and the
+// barrier cost more than a few dozen steps).
+constexpr std::ptrdiff_t kParallelVertices = 64;
+// Mean μ per sample below which a mesh counts as at its target: the floor of the energy
+// that the convergence test's relative decrease is measured against (an energy tending
+// to 0 decreases by a fixed fraction per sweep for ever).
+constexpr double kEnergyFloor = 1e-4;
+// Soft-min sharpness of phase 3's ascent direction (scaled Jacobians lie in [−1, 1]).
+constexpr double kSoftMinBeta = 40;
+
+using HexPoints = std::array<Vec3, 8>;
+// Orthonormal tangent directions: the first `dims` columns of u, the others zero.
+struct Basis {
+  Mat3 u;
+  int dims;
+};
+using Colouring = std::vector<std::vector<Index>>;
+
+struct Problem {
+  HexMesh& mesh;
+  const VertexHexes& around;
+  const std::vector<VertexRole>& role;
+  const VertexProjector* projector;
+  const OptimizeOptions& options;
+  std::vector<Mat3> target_inverse;  ///< #H: W_h⁻¹
+  std::vector<double> delta;         ///< #H: δ of h_δ for the hex's samples
+  std::vector<char> movable;         ///< #H: has a vertex that is not fixed
+  bool strict = true;                ///< steps may not invert a valid hex
+};
+
+// The corners of hex h, its local corner `moved` (−1: none) at p instead.
+HexPoints hex_points(const HexMesh& mesh, Index h, int moved, const Vec3& p) {
+  HexPoints x;
+  for (int c = 0; c < 8; ++c) x[size_t(c)] = c == moved ? p : Vec3(mesh.V.row(mesh.H(h, c)));
+  return x;
+}
+
+int local_corner(const HexMesh& mesh, Index h, Index v) {
+  for (int c = 0; c < 8; ++c)
+    if (mesh.H(h, c) == v) return c;
+  return -1;
+}
+
+// A_s: at corner s the edge vectors x_n − x_s to its neighbours (columns), at the centre
+// ∂x/∂(ξ, η, ζ) = Σ_i x_i ∇N_i of the trilinear map.
+Mat3 sample_jacobian(const HexPoints& x, int s) {
+  Mat3 a;
+  if (s == kCentre) {
+    a.setZero();
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 3; ++j) a.col(j) += (0.25 * kCentreSign[i][j]) * x[size_t(i)];
+  } else {
+    for (int j = 0; j < 3; ++j) a.col(j) = x[size_t(kCornerNeighbours[s][j])] - x[size_t(s)];
+  }
+  return a;
+}
+
+// b_{s,k} with A_s = x_k b_{s,k}ᵀ + (terms free of x_k), so ∂μ/∂x_k = (∂μ/∂A_s) b_{s,k}.
+Vec3 sample_coefficient(int s, int k) {
+  if (s == kCentre) return 0.25 * Vec3(kCentreSign[k][0], kCentreSign[k][1], kCentreSign[k][2]);
+  if (s == k) return Vec3::Constant(-1);
+  Vec3 b = Vec3::Zero();
+  for (int j = 0; j < 3; ++j)
+    if (kCornerNeighbours[s][j] == k) b[j] = 1;
+  return b;
+}
+
+// The samples that corner k's position enters: corner k, its edge neighbours, the centre.
+std::array<int, 5> samples_moved_by(int k) {
+  return {k, kCornerNeighbours[k][0], kCornerNeighbours[k][1], kCornerNeighbours[k][2], kCentre};
+}
+
+// E_v(p) = Σ over the hexes around v of μ(W_h⁻¹ A_s) at the samples v moves, v at p; +∞
+// outside the energy's domain. With `gradient`, also ∂E_v/∂p = Σ W_h⁻ᵀ (∂μ/∂T) b_{s,k}.
+double local_energy(const Problem& pb, Index v, const Vec3& p, Vec3* gradient) {
+  double e = 0;
+  if (gradient) gradient->setZero();
+  for (const Index h : pb.around.around(v)) {
+    const int k = local_corner(pb.mesh, h, v);
+    const HexPoints x = hex_points(pb.mesh, h, k, p);
+    const Mat3& w_inv = pb.target_inverse[size_t(h)];
+    for (const int s : samples_moved_by(k)) {
+      Mat3 d_t;
+      const double mu = tmop_energy(w_inv * sample_jacobian(x, s), pb.delta[size_t(h)],
+                                    pb.options.size_weight, gradient ? &d_t : nullptr);
+      if (!std::isfinite(mu)) return kInf;
+      e += mu;
+      if (gradient) *gradient += w_inv.transpose() * d_t * sample_coefficient(s, k);
+    }
+  }
+  return e;
+}
+
+// A hex is valid when the Jacobian determinants at its 8 corners and its centre are > 0.
+bool hex_valid(const HexPoints& x) {
+  for (int s = 0; s <= kCentre; ++s)
+    if (!(sample_jacobian(x, s).determinant() > 0)) return false;
+  return true;
+}
+
+// No hex around v that is valid with v where it is becomes inverted with v at p.
+bool keeps_valid(const Problem& pb, Index v, const Vec3& p) {
+  const Vec3 now = pb.mesh.V.row(v);
+  for (const Index h : pb.around.around(v)) {
+    const int k = local_corner(pb.mesh, h, v);
+    if (!hex_valid(hex_points(pb.mesh, h, k, p)) && hex_valid(hex_points(pb.mesh, h, k, now)))
+      return false;
+  }
+  return true;
+}
+
+// ℓ_v: the mean length of the edges at v over its hexes (the step scale).
+double mean_edge_length(const Problem& pb, Index v, const Vec3& p) {
+  double sum = 0;
+  int count = 0;
+  for (const Index h : pb.around.around(v)) {
+    const int k = local_corner(pb.mesh, h, v);
+    for (const int n : kCornerNeighbours[k])
+      sum += (pb.mesh.V.row(pb.mesh.H(h, n)).transpose() - p).norm();
+    count += 3;
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
+// Orthonormal directions v may move in at p: R³ when free; for a surface (2) or a curve
+// (1) the leading eigenvectors of the symmetrised central-difference Jacobian of the
+// projector, which approximates the orthogonal projector onto the tangent.
+Basis tangent_basis(const Problem& pb, Index v, const Vec3& p, double step) {
+  const VertexRole role = pb.role[size_t(v)];
+  if (role == VertexRole::free) return {Mat3::Identity(), 3};
+  Mat3 jac;
+  for (int j = 0; j < 3; ++j) {
+    const Vec3 e = step * Vec3::Unit(j);
+    jac.col(j) = (pb.projector->project(v, p + e) - pb.projector->project(v, p - e)) / (2 * step);
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 * (jac + jac.transpose()));
+  const int dims = role == VertexRole::surface ? 2 : 1;
+  Basis b{Mat3::Zero(), dims};
+  for (int j = 0; j < dims; ++j) b.u.col(j) = eig.eigenvectors().col(2 - j);
+  return b;
+}
+
+// ∂²E_v/∂p² by central differences of the analytic gradient, symmetrised; false where a
+// probe leaves the energy's domain (next to the barrier).
+bool energy_hessian(const Problem& pb, Index v, const Vec3& p, double step, Mat3& hessian) {
+  for (int j = 0; j < 3; ++j) {
+    Vec3 g_plus, g_minus;
+    const Vec3 e = step * Vec3::Unit(j);
+    if (!std::isfinite(local_energy(pb, v, p + e, &g_plus)) ||
+        !std::isfinite(local_energy(pb, v, p - e, &g_minus)))
+      return false;
+    hessian.col(j) = (g_plus - g_minus) / (2 * step);
+  }
+  hessian = 0.5 * (hessian + hessian.transpose()).eval();
+  return hessian.allFinite();
+}
+
+// The step in the span of U: Newton, −U (UᵀHU)⁻¹ Uᵀg, when UᵀHU is positive definite
+// (the unused directions padded with the identity); otherwise steepest descent −U Uᵀg
+// scaled by the curvature |Uᵀg|²/(gᵀUUᵀHUUᵀg), or to length ℓ where that is not
+// positive. Clipped to length ℓ.
+Vec3 step_direction(const Basis& b, const Vec3& g, const Mat3* hessian, double length) {
+  const Vec3 g_r = b.u.transpose() * g;
+  Vec3 d = Vec3::Zero();
+  if (hessian) {
+    Mat3 h_r = b.u.transpose() * (*hessian) * b.u;
+    for (int j = b.dims; j < 3; ++j) h_r(j, j) = 1;
+    const Eigen::LLT<Mat3> llt(h_r);
+    if (llt.info() == Eigen::Success) d = -b.u * llt.solve(g_r);
+  }
+  if (!(d.allFinite() && d.dot(g) < 0)) {
+    const Vec3 descent = -b.u * g_r;
+    const double curvature = hessian ? descent.dot(*hessian * descent) : 0.0;
+    d = curvature > 0 ? Vec3((descent.squaredNorm() / curvature) * descent)
+                      : Vec3(length / descent.norm() * descent);
+  }
+  const double n = d.norm();
+  return n > length ? Vec3(d * (length / n)) : d;
+}
+
+// The point tried for v: p + d, projected onto v's constraint.
+Vec3 constrained(const Problem& pb, Index v, const Vec3& q) {
+  return pb.role[size_t(v)] == VertexRole::free ? q : pb.projector->project(v, q);
+}
+
+// One energy step of v (phases 1 and 2): direction from step_direction, halved until E_v
+// decreases and (when strict) keeps_valid holds, or given up after line_search_halvings.
+bool lower_energy(Problem& pb, Index v) {
+  const Vec3 p = pb.mesh.V.row(v);
+  const double length = mean_edge_length(pb, v, p);
+  Vec3 g;
+  const double e0 = local_energy(pb, v, p, &g);
+  if (!(length > 0 && std::isfinite(e0) && g.allFinite())) return false;
+  const Basis u = tangent_basis(pb, v, p, 1e-4 * length);
+  if (!((u.u.transpose() * g).norm() * length > 1e-13 * std::max(1.0, e0))) return false;
+  Mat3 hessian;
+  const bool has_hessian = energy_hessian(pb, v, p, 1e-5 * length, hessian);
+  const Vec3 d = step_direction(u, g, has_hessian ? &hessian : nullptr, length);
+  double t = 1;
+  for (int i = 0; i <= pb.options.line_search_halvings; ++i, t *= 0.5) {
+    const Vec3 q = constrained(pb, v, p + t * d);
+    if (local_energy(pb, v, q, nullptr) < e0 && (!pb.strict || keeps_valid(pb, v, q))) {
+      pb.mesh.V.row(v) = q.transpose();
+      return true;
+    }
+  }
+  return false;
+}
+
+// Scaled Jacobian of corner c: det of its three unit edge vectors (quality.hpp), 0 with a
+// zero edge.
+double corner_scaled_jacobian(const HexPoints& x, int c) {
+  Mat3 a = sample_jacobian(x, c);
+  for (int j = 0; j < 3; ++j) {
+    const double n = a.col(j).norm();
+    if (!(n > 0)) return 0;
+    a.col(j) /= n;
+  }
+  return a.determinant();
+}
+
+// The scaled Jacobians of the corners v moves (itself and its edge neighbours in each of
+// its hexes), v at p: their minimum, and their soft-min −log(Σ e^(−β(q − m)))/β + m.
+std::array<double, 2> local_scaled_jacobians(const Problem& pb, Index v, const Vec3& p,
+                                             double shift) {
+  double worst = kInf, sum = 0;
+  for (const Index h : pb.around.around(v)) {
+    const int k = local_corner(pb.mesh, h, v);
+    const HexPoints x = hex_points(pb.mesh, h, k, p);
+    for (const int s : samples_moved_by(k)) {
+      if (s == kCentre) continue;
+      const double q = corner_scaled_jacobian(x, s);
+      worst = std::min(worst, q);
+      sum += std::exp(-kSoftMinBeta * (q - shift));
+    }
+  }
+  return {worst, shift - std::log(sum) / kSoftMinBeta};
+}
+
+// The smallest corner scaled Jacobian of a hex.
+double hex_min_scaled_jacobian(const HexPoints& x) {
+  double worst = kInf;
+  for (int c = 0; c < 8; ++c) worst = std::min(worst, corner_scaled_jacobian(x, c));
+  return worst;
+}
+
+// Phase 3's guard for v moving from p to q: every hex around v keeps its min scaled
+// Jacobian, or stays at least at quality_goal (so better hexes are not dragged down to the
+// worst), and none that was valid is inverted.
+bool no_hex_spoiled(const Problem& pb, Index v, const Vec3& p, const Vec3& q) {
+  for (const Index h : pb.around.around(v)) {
+    const int k = local_corner(pb.mesh, h, v);
+    const double before = hex_min_scaled_jacobian(hex_points(pb.mesh, h, k, p));
+    const double after = hex_min_scaled_jacobian(hex_points(pb.mesh, h, k, q));
+    if (after < std::min(before, pb.options.quality_goal)) return false;
+  }
+  return keeps_valid(pb, v, q);
+}
+
+// One max–min step of v (phase 3): up the soft-min's gradient (central differences in
+// the span of U) from a quarter of ℓ_v, halved until the local minimum rises and
+// no_hex_spoiled holds.
+bool raise_worst(Problem& pb, Index v) {
+  const Vec3 p = pb.mesh.V.row(v);
+  const double length = mean_edge_length(pb, v, p);
+  if (!(length > 0)) return false;
+  const double m0 = local_scaled_jacobians(pb, v, p, 0)[0];
+  const Basis u = tangent_basis(pb, v, p, 1e-4 * length);
+  const double step = 1e-6 * length;
+  Vec3 ascent = Vec3::Zero();
+  for (int j = 0; j < u.dims; ++j) {
+    const Vec3 e = step * u.u.col(j);
+    const double up = local_scaled_jacobians(pb, v, p + e, m0)[1];
+    const double down = local_scaled_jacobians(pb, v, p - e, m0)[1];
+    ascent += (up - down) / (2 * step) * u.u.col(j);
+  }
+  if (!(ascent.norm() > 0 && ascent.allFinite())) return false;
+  ascent *= 0.25 * length / ascent.norm();
+  double t = 1;
+  for (int i = 0; i <= pb.options.line_search_halvings; ++i, t *= 0.5) {
+    const Vec3 q = constrained(pb, v, p + t * ascent);
+    if (local_scaled_jacobians(pb, v, q, m0)[0] > m0 && no_hex_spoiled(pb, v, p, q)) {
+      pb.mesh.V.row(v) = q.transpose();
+      return true;
+    }
+  }
+  return false;
+}
+
+// Greedy colouring of the movable vertices by ascending id: each takes the smallest colour
+// of no movable vertex sharing a hex with it. The vertices of each colour, ascending.
+Colouring colour_vertices(const HexMesh& mesh, const VertexHexes& around,
+                          const std::vector<VertexRole>& role) {
+  std::vector<int> colour(size_t(mesh.vertices()), -1);
+  std::vector<char> used;
+  Colouring by_colour;
+  for (Index v = 0; v < mesh.vertices(); ++v) {
+    if (role[size_t(v)] == VertexRole::fixed) continue;
+    used.assign(by_colour.size() + 1, 0);
+    for (const Index h : around.around(v))
+      for (int c = 0; c < 8; ++c)
+        if (const int other = colour[size_t(mesh.H(h, c))]; other >= 0) used[size_t(other)] = 1;
+    const int mine = int(std::find(used.begin(), used.end(), 0) - used.begin());
+    colour[size_t(v)] = mine;
+    if (size_t(mine) == by_colour.size()) by_colour.emplace_back();
+    by_colour[size_t(mine)].push_back(v);
+  }
+  return by_colour;
+}
+
+// One Gauss–Seidel sweep: the colours in order, the (active) vertices of one colour in
+// parallel — they share no hex, so no step reads a position another step writes.
+// Returns the steps taken; adds the steps tried to `tried`.
+template <typename Step>
+std::int64_t sweep(Problem& pb, const Colouring& colours, const std::vector<char>* active,
+                   Step step, std::int64_t& tried) {
+  std::int64_t moved = 0, visits = 0;
+  for (const std::vector<Index>& vertices : colours) {
+    const std::ptrdiff_t n = std::ptrdiff_t(vertices.size());
+#pragma omp parallel for schedule(dynamic, 16) reduction(+ : moved, visits) \
+    if (n >= kParallelVertices)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      const Index v = vertices[size_t(i)];
+      if (active && !(*active)[size_t(v)]) continue;
+      ++visits;
+      if (step(pb, v)) ++moved;
+    }
+  }
+  tried += visits;
+  return moved;
+}
+
+// Per hex, det T at its worst sample (the hex is inverted where ≤ 0).
+std::vector<double> worst_sample_dets(const Problem& pb) {
+  std::vector<double> worst(size_t(pb.mesh.hexes()));
+#pragma omp parallel for schedule(static) if (worst.size() >= 4096)
+  for (std::ptrdiff_t h = 0; h < std::ptrdiff_t(worst.size()); ++h) {
+    const HexPoints x = hex_points(pb.mesh, Index(h), -1, Vec3::Zero());
+    double w = kInf;
+    for (int s = 0; s <= kCentre; ++s)
+      w = std::min(w, (pb.target_inverse[size_t(h)] * sample_jacobian(x, s)).determinant());
+    worst[size_t(h)] = w;
+  }
+  return worst;
+}
+
+// Σ over the hexes and their 9 samples of μ with the hexes' δ, per hex in parallel and
+// summed in hex order (the same sum for any thread count).
+double mesh_energy(const Problem& pb) {
+  std::vector<double> per_hex(size_t(pb.mesh.hexes()));
+#pragma omp parallel for schedule(static) if (per_hex.size() >= 4096)
+  for (std::ptrdiff_t h = 0; h < std::ptrdiff_t(per_hex.size()); ++h) {
+    const HexPoints x = hex_points(pb.mesh, Index(h), -1, Vec3::Zero());
+    double e = 0;
+    for (int s = 0; s <= kCentre; ++s)
+      e += tmop_energy(pb.target_inverse[size_t(h)] * sample_jacobian(x, s), pb.delta[size_t(h)],
+                       pb.options.size_weight, nullptr);
+    per_hex[size_t(h)] = e;
+  }
+  double sum = 0;
+  for (const double e : per_hex) sum += e;
+  return sum;
+}
+
+// Escobar's δ = sqrt(ε(ε − σ_min)) for the worst sample det σ_min (≤ 0) of the mesh.
+double regularisation(double sigma_min, double eps) {
+  return std::sqrt(eps * (eps - std::min(sigma_min, 0.0)));
+}
+
+// Phase 1: sweeps with δ = regularisation(σ_min) for every hex, σ_min over the hexes that
+// can change, until none of them is inverted or max_iterations. When a sweep lowers the
+// energy (at its δ) by less than the tolerance with hexes still inverted, the strict rule
+// gave up: continue without it (Escobar's own acceptance, energy only;
+// relaxed_untangling) or stop.
+void untangle(Problem& pb, const Colouring& colours, OptimizeReport& report) {
+  for (int it = 0; it < pb.options.max_iterations; ++it) {
+    const std::vector<double> worst = worst_sample_dets(pb);
+    double sigma_min = kInf;
+    for (size_t h = 0; h < worst.size(); ++h)
+      if (pb.movable[h]) sigma_min = std::min(sigma_min, worst[h]);
+    if (sigma_min > 0) break;
+    std::fill(pb.delta.begin(), pb.delta.end(),
+              regularisation(sigma_min, pb.options.untangle_margin));
+    const double before = mesh_energy(pb);
+    report.vertex_moves += sweep(pb, colours, nullptr, lower_energy, report.vertex_updates);
+    ++report.untangle_iterations;
+    if (!pb.strict) ++report.relaxed_iterations;
+    if (before - mesh_energy(pb) > pb.options.tolerance * std::abs(before)) continue;
+    if (!pb.strict || !pb.options.relaxed_untangling) break;
+    pb.strict = false;
+  }
+  pb.strict = true;
+}
+
+// Phase 2: sweeps with δ = 0 on the valid hexes (regularisation(σ_min) on any still
+// inverted, so that the energy stays finite), until the energy's decrease over a sweep is
+// below the tolerance times max(E, kEnergyFloor · 9#H). Returns whether it was.
+bool smooth(Problem& pb, const Colouring& colours, OptimizeReport& report) {
+  for (int it = 0; it < pb.options.max_iterations; ++it) {
+    const std::vector<double> worst = worst_sample_dets(pb);
+    const double delta =
+        regularisation(*std::min_element(worst.begin(), worst.end()), pb.options.untangle_margin);
+    for (size_t h = 0; h < worst.size(); ++h) pb.delta[h] = worst[h] > 0 ? 0 : delta;
+    const double before = mesh_energy(pb);
+    if (it == 0) report.energy_before = before;
+    report.vertex_moves += sweep(pb, colours, nullptr, lower_energy, report.vertex_updates);
+    ++report.smooth_iterations;
+    report.energy_after = mesh_energy(pb);
+    const double scale = std::max(before, kEnergyFloor * 9 * double(pb.mesh.hexes()));
+    if (!(before - report.energy_after > pb.options.tolerance * scale)) return true;
+  }
+  return false;
+}
+
+// Phase 3: max–min sweeps over the movable vertices of the hexes whose min scaled
+// Jacobian is below quality_goal, until no such vertex moves or worst_iterations.
+void raise_worst_hexes(Problem& pb, const Colouring& colours, OptimizeReport& report) {
+  std::vector<char> active(size_t(pb.mesh.vertices()));
+  for (int it = 0; it < pb.options.worst_iterations; ++it) {
+    const std::vector<double> quality = min_scaled_jacobians(pb.mesh);
+    std::fill(active.begin(), active.end(), 0);
+    bool any = false;
+    for (Index h = 0; h < pb.mesh.hexes(); ++h) {
+      if (!(quality[size_t(h)] < pb.options.quality_goal)) continue;
+      for (int c = 0; c < 8; ++c) active[size_t(pb.mesh.H(h, c))] = 1;
+      any = true;
+    }
+    if (!any) return;
+    const std::int64_t moved = sweep(pb, colours, &active, raise_worst, report.vertex_updates);
+    report.vertex_moves += moved;
+    ++report.worst_iterations;
+    if (moved == 0) return;
+  }
+}
+
+// Per hex, whether any of its vertices may move.
+std::vector<char> movable_hexes(const HexMesh& mesh, const std::vector<VertexRole>& role) {
+  std::vector<char> movable(size_t(mesh.hexes()), 0);
+  for (Index h = 0; h < mesh.hexes(); ++h)
+    for (int c = 0; c < 8; ++c)
+      if (role[size_t(mesh.H(h, c))] != VertexRole::fixed) movable[size_t(h)] = 1;
+  return movable;
+}
+
+// W_h⁻¹ per hex: of target[h], or (1/ℓ_h) I with ℓ_h the hex's mean edge length.
+std::vector<Mat3> target_inverses(const HexMesh& mesh, const std::vector<Mat3>& target) {
+  std::vector<Mat3> inverse(size_t(mesh.hexes()));
+  for (Index h = 0; h < mesh.hexes(); ++h) {
+    if (!target.empty()) {
+      const Mat3& w = target[size_t(h)];
+      if (!(w.allFinite() && w.determinant() > 0))
+        throw BadInput("optimize_hexes: target of hex " + std::to_string(h) +
+                       " has det <= 0 or is not finite");
+      inverse[size_t(h)] = w.inverse();
+      continue;
+    }
+    double sum = 0;
+    for (const auto& e : kHexEdge)
+      sum += (mesh.V.row(mesh.H(h, e[0])) - mesh.V.row(mesh.H(h, e[1]))).norm();
+    if (!(sum > 0 && std::isfinite(sum)))
+      throw BadInput("optimize_hexes: hex " + std::to_string(h) + " has no size");
+    inverse[size_t(h)] = Mat3::Identity() * (12 / sum);
+  }
+  return inverse;
+}
+
+void check_inputs(const HexMesh& mesh, const std::vector<VertexRole>& role,
+                  const VertexProjector* projector, const std::vector<Mat3>& target) {
+  if (role.size() != size_t(mesh.vertices()))
+    throw BadOption("optimize_hexes: " + std::to_string(role.size()) + " roles for " +
+                    std::to_string(mesh.vertices()) + " vertices");
+  if (!target.empty() && target.size() != size_t(mesh.hexes()))
+    throw BadOption("optimize_hexes: " + std::to_string(target.size()) + " targets for " +
+                    std::to_string(mesh.hexes()) + " hexes");
+  const bool constrained = std::any_of(role.begin(), role.end(), [](VertexRole r) {
+    return r == VertexRole::surface || r == VertexRole::curve;
+  });
+  if (constrained && !projector)
+    throw BadOption("optimize_hexes: surface or curve vertices need a projector");
+}
+
+// The min and the mean over hexes of min_scaled_jacobian.
+std::array<double, 2> quality_summary(const HexMesh& mesh) {
+  const std::vector<double> q = min_scaled_jacobians(mesh);
+  if (q.empty()) return {1, 1};
+  double sum = 0;
+  for (const double x : q) sum += x;
+  return {*std::min_element(q.begin(), q.end()), sum / double(q.size())};
+}
+
+}  // namespace
+
+void OptimizeOptions::validate() const {
+  if (max_iterations < 1) bad("max-iterations", max_iterations, ">= 1");
+  if (!(tolerance >= 0 && tolerance < 1)) bad("tolerance", tolerance, "in [0, 1)");
+  if (!(untangle_margin > 0 && std::isfinite(untangle_margin)))
+    bad("untangle-margin", untangle_margin, "> 0");
+  if (!(size_weight >= 0 && std::isfinite(size_weight))) bad("size-weight", size_weight, ">= 0");
+  if (!(quality_goal > -1 && quality_goal <= 1)) bad("quality-goal", quality_goal, "in (-1, 1]");
+  if (worst_iterations < 0) bad("worst-iterations", worst_iterations, ">= 0");
+  if (!(line_search_halvings >= 0 && line_search_halvings <= 60))
+    bad("line-search-halvings", line_search_halvings, "in [0, 60]");
+}
+
+OptimizeReport optimize_hexes(HexMesh& mesh, const std::vector<VertexRole>& role,
+                              const VertexProjector* projector, const std::vector<Mat3>& target,
+                              const OptimizeOptions& options) {
+  const Stopwatch clock;
+  options.validate();
+  check_inputs(mesh, role, projector, target);
+  OptimizeReport report;
+  if (mesh.hexes() == 0) {
+    report.converged = true;
+    return report;
+  }
+  const VertexHexes around = vertex_hexes(mesh);
+  Problem pb{mesh,
+             around,
+             role,
+             projector,
+             options,
+             target_inverses(mesh, target),
+             std::vector<double>(size_t(mesh.hexes()), 0.0),
+             movable_hexes(mesh, role)};
+  const Colouring colours = colour_vertices(mesh, around, role);
+
+  std::vector<double> worst = worst_sample_dets(pb);
+  report.inverted_before =
+      Index(std::count_if(worst.begin(), worst.end(), [](double w) { return !(w > 0); }));
+  report.min_sj_before = quality_summary(mesh)[0];
+
+  untangle(pb, colours, report);
+  const bool smoothed = smooth(pb, colours, report);
+  report.min_sj_smoothed = quality_summary(mesh)[0];
+  raise_worst_hexes(pb, colours, report);
+
+  worst = worst_sample_dets(pb);
+  for (Index h = 0; h < mesh.hexes(); ++h)
+    if (!(worst[size_t(h)] > 0)) report.still_inverted.push_back(h);
+  report.inverted_after = Index(report.still_inverted.size());
+  const auto [min_sj, mean_sj] = quality_summary(mesh);
+  report.min_sj_after = min_sj;
+  report.mean_sj_after = mean_sj;
+  report.converged = smoothed && report.inverted_after == 0;
+  report.seconds = clock.seconds();
+  return report;
+}
+
+}  // namespace octometric::hexmesh

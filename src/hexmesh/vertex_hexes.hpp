@@ -1,0 +1,22 @@
+#pragma once
+// Per vertex of a hex mesh, the hexes it is a corner of (CSR, hexes ascending).
+#include <span>
+#include <vector>
+
+#include "hexmesh/hex_mesh.hpp"
+
+namespace octometric::hexmesh {
+
+struct VertexHexes {
+  std::vector<size_t> start;  ///< #V + 1
+  std::vector<Index> hex;     ///< the hexes of vertex v at [start[v], start[v + 1])
+
+  std::span<const Index> around(Index v) const {
+    return {hex.data() + start[size_t(v)], hex.data() + start[size_t(v) + 1]};
+  }
+};
+
+/// O(#V + #H), deterministic.
+VertexHexes vertex_hexes(const HexMesh& mesh);
+
+}  // namespace octometric::hexmesh
