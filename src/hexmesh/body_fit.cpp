@@ -1,5 +1,6 @@
 #include "hexmesh/body_fit.hpp"
 
+#include <Eigen/SVD>
 #include <algorithm>
 
 #include "core/error.hpp"
@@ -37,12 +38,25 @@ void follow_projection(HexMesh& mesh, const std::vector<int>& layer, const Point
     }
 }
 
-// M^(−1/2) of an SPD metric: R diag(h) Rᵀ with h the sizes.
-Mat3 inverse_sqrt(const metric::Metric& M) {
-  const metric::EigenDecomposition e = M.eigen();
-  Vec3 h;
-  for (int k = 0; k < 3; ++k) h[k] = 1 / std::sqrt(e.values[k]);
-  return e.vectors * h.asDiagonal() * e.vectors.transpose();
+// The hex's own axes: the rotation of the polar decomposition J = Q P of its Jacobian at
+// the centre, J = [x_ξ, x_η, x_ζ] (identity when J is singular or folded).
+Mat3 hex_frame(const HexMesh& mesh, Index h) {
+  auto x = [&](int c) -> Vec3 { return point(mesh, mesh.H(h, c)); };
+  Mat3 J;
+  J.col(0) = (x(1) + x(2) + x(5) + x(6) - x(0) - x(3) - x(4) - x(7)) / 4;
+  J.col(1) = (x(2) + x(3) + x(6) + x(7) - x(0) - x(1) - x(4) - x(5)) / 4;
+  J.col(2) = (x(4) + x(5) + x(6) + x(7) - x(0) - x(1) - x(2) - x(3)) / 4;
+  if (!(J.determinant() > 0)) return Mat3::Identity();
+  const Eigen::JacobiSVD<Mat3> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
+// W = Q diag(s): the box along the frame Q whose sides have metric length 1,
+// s_k = 1 / sqrt(q_kᵀ M q_k).
+Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
+  Mat3 W;
+  for (int k = 0; k < 3; ++k) W.col(k) = Q.col(k) / std::sqrt(M.quadratic(Q.col(k)));
+  return W;
 }
 
 }  // namespace
@@ -60,7 +74,7 @@ std::vector<Mat3> metric_targets(const HexMesh& mesh, const metric::MetricField&
   std::vector<Mat3> W(M.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t h = 0; h < std::ptrdiff_t(M.size()); ++h)
-    W[size_t(h)] = inverse_sqrt(M[size_t(h)]);
+    W[size_t(h)] = box_target(hex_frame(mesh, Index(h)), M[size_t(h)]);
   return W;
 }
 
@@ -91,15 +105,14 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
 
   clock.restart();
   const Points before = fit.mesh.V;
+  const std::vector<Mat3> targets = metric_targets(fit.mesh, field, options.interpolation);
   fit.boundary = fit_boundary(fit.mesh, bvh, features, patches);
   follow_projection(fit.mesh, fit.layer, before);
   fit.projection_s = clock.seconds();
 
   clock.restart();
   const SurfaceProjector projector(bvh, features, fit.boundary, patches);
-  fit.optimize =
-      optimize_hexes(fit.mesh, fit.boundary.role, &projector,
-                     metric_targets(fit.mesh, field, options.interpolation), options.optimize);
+  fit.optimize = optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
   fit.optimize_s = clock.seconds();
   fit.scaled_jacobian = min_scaled_jacobians(fit.mesh);
   return fit;

@@ -9,7 +9,11 @@
 //     layer keeps its thickness (a core boundary vertex outside the solid takes the
 //     layer inward with it);
 //  4. untangling and optimisation (hex_optimize.hpp) with the metric as the target: each
-//     hex's ideal corner is W = M^(−1/2) at its centroid (a unit cube in the metric).
+//     hex's ideal is the box along its own axes (before the projection) whose sides have
+//     metric length 1 in M at its centroid, W = Q diag(1 / sqrt(q_kᵀ M q_k)). Not
+//     M^(−1/2): a unit cube of the metric in another orientation than M's axes is a
+//     sheared hex, and asking for it lowers the scaled Jacobian where the grid's
+//     axes and the metric's differ.
 #include <cstdint>
 #include <vector>
 
@@ -49,7 +53,8 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
                  const FeatureSet& features, const PatchSurfaces* patches,
                  const FitOptions& options);
 
-/// W = M^(−1/2) at each hex's centroid: the ideal corner (columns: its three edges).
+/// Each hex's ideal corner (columns: its three edges): the box along its axes (the polar
+/// rotation of its centre Jacobian) with sides of metric length 1 at its centroid.
 std::vector<Mat3> metric_targets(const HexMesh& mesh, const metric::MetricField& field,
                                  metric::Interpolation how);
 

@@ -77,6 +77,9 @@ void HexFitStage::record(Summary& summary) const {
   summary.set("hexfit.hausdorff_surface_to_mesh",
               diagonal > 0 ? hausdorff.surface_to_mesh_max / diagonal : 0.0);
   summary.set("hexfit.hausdorff_absolute", hausdorff.hausdorff);
+  const Vec3& w = hausdorff.worst_point;
+  summary.set("hexfit.hausdorff_where", std::vector<double>{w[0], w[1], w[2]});
+  summary.set("hexfit.hausdorff_where_on", hausdorff.worst_on_mesh ? "mesh" : "surface");
   summary.set("hexfit.volume", volume);
   summary.set("hexfit.surface_volume", surface_volume);
   summary.set("hexfit.volume_error", volume_error());
