@@ -1,5 +1,5 @@
 # End-to-end runs of the command-line tool: exit codes, messages, outputs, cases.
-add_executable(test_apps test_cli.cpp test_cli_octree.cpp test_cli_skeleton.cpp test_cli_metric.cpp test_cli_hex.cpp test_cli_tet.cpp test_cli_sizing.cpp test_cli_options.cpp test_cases.cpp
+add_executable(test_apps test_cli.cpp test_cli_octree.cpp test_cli_skeleton.cpp test_cli_metric.cpp test_cli_hex.cpp test_cli_hexfit.cpp test_cli_tet.cpp test_cli_sizing.cpp test_cli_options.cpp test_cases.cpp
                          cli_runner.cpp)
 target_link_libraries(test_apps PRIVATE octometric_test_main octometric_warnings ${VTK_LIBRARIES})
 target_compile_definitions(test_apps PRIVATE OCTOMETRIC_CLI="$<TARGET_FILE:octometric>")

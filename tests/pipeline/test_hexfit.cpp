@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "hexmesh/hex_mesh.hpp"
 #include "hexmesh/quality.hpp"
 #include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
@@ -87,4 +88,89 @@ TEST_CASE("hexfit: a surface that is not closed is refused with the reason") {
   Summary summary;
   CHECK_THROWS_WITH(pipeline::run_pipeline(mesh, "open box", Stage::hex, fit_options(0), summary),
                     Catch::Contains("open box: --hex.fit: the surface is not closed (4 open"));
+}
+
+namespace {
+
+// The hexes a segment crosses: one more than the interior faces it passes through (each
+// quad split in two triangles; Möller–Trumbore, brute force: for small test meshes).
+struct Crossing {
+  Index hexes = 0;
+  std::vector<Index> crossed;  ///< hexes on either side of the faces crossed
+};
+
+bool segment_hits_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                           const Vec3& c) {
+  const Vec3 d = q - p, e1 = b - a, e2 = c - a, h = d.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-14) return false;
+  const Vec3 s = p - a;
+  const double u = s.dot(h) / det;
+  if (u < 0 || u > 1) return false;
+  const Vec3 k = s.cross(e1);
+  const double v = d.dot(k) / det, t = e2.dot(k) / det;
+  return v >= 0 && u + v <= 1 && t >= 0 && t <= 1;
+}
+
+Crossing cross(const hexmesh::HexMesh& mesh, const hexmesh::HexFaces& faces, const Vec3& p,
+               const Vec3& q) {
+  Crossing c;
+  auto x = [&](Index v) -> Vec3 { return mesh.V.row(v).transpose(); };
+  for (Index f = 0; f < Index(faces.quad.rows()); ++f) {
+    if (faces.face2hex(f, 1) < 0) continue;
+    const auto& r = faces.quad.row(f);
+    if (segment_hits_triangle(p, q, x(r[0]), x(r[1]), x(r[2])) ||
+        segment_hits_triangle(p, q, x(r[0]), x(r[2]), x(r[3]))) {
+      ++c.hexes;
+      c.crossed.push_back(faces.face2hex(f, 0));
+      c.crossed.push_back(faces.face2hex(f, 1));
+    }
+  }
+  if (c.hexes > 0) ++c.hexes;
+  return c;
+}
+
+// The extent of hex h along the unit direction n.
+double extent(const hexmesh::HexMesh& mesh, Index h, const Vec3& n) {
+  double lo = 1e300, hi = -1e300;
+  for (int k = 0; k < 8; ++k) {
+    const double s = mesh.V.row(mesh.H(h, k)).dot(n.transpose());
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  return hi - lo;
+}
+
+}  // namespace
+
+TEST_CASE("hexfit: a thin spherical shell keeps at least two flat hexes across its wall") {
+  // Outer radius 2, inner 1.7: a wall 0.3 thick (prepare_surface turns the inner sphere
+  // inward).
+  set_log_quiet(true);
+  const auto shell = shapes::concatenate(shapes::icosphere(2.0, 4), shapes::icosphere(1.7, 4));
+  Summary summary;
+  const auto run = pipeline::run_pipeline(shell, "shell", Stage::hex, fit_options(0), summary);
+  REQUIRE(run.hexfit);
+  const auto& mesh = run.hexfit->fit.mesh;
+  INFO(summary.json().at("hexfit").dump());
+  CHECK(summary.at("hexfit.inverted").get<Index>() == 0);
+  CHECK(summary.at("hexfit.min_scaled_jacobian").get<double>() >= 0.295);
+  const hexmesh::HexFaces faces = hexmesh::build_faces(mesh);
+  // Radial probes through the wall, from inside the cavity to outside the shell.
+  int probes = 0;
+  for (const Vec3& d : {Vec3(1, 0, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(1, 1, 1).normalized(),
+                        Vec3(-1, 2, 0.5).normalized(), Vec3(0.3, -0.2, -1).normalized()}) {
+    const Crossing c = cross(mesh, faces, 1.5 * d, 2.2 * d);
+    CHECK(c.hexes >= 2);
+    // Flat across the wall: thinner along d than across it, on average.
+    double across = 0, along = 0;
+    const Vec3 t = d.unitOrthogonal();
+    for (Index h : c.crossed) {
+      across += extent(mesh, h, d);
+      along += extent(mesh, h, t);
+    }
+    CHECK(across < 0.5 * along);
+    ++probes;
+  }
+  CHECK(probes == 6);
 }
