@@ -82,6 +82,10 @@ def pct(x):
     return f"{100 * x:.0f}%"
 
 
+def pct2(x):
+    return f"{100 * x:.2g}%"
+
+
 lines = []
 tri = get("surface.triangles")
 if tri is not None:
@@ -115,6 +119,15 @@ if inside is not None:
                  f"{pct(get('hex.metric_length_in_range', 0.0))} of their edges of metric "
                  f"length in [1/√2, √2] ({pct(get('hex.metric_length_in_range_before', 0.0))} "
                  f"before)")
+fitted = get("hexfit.elements")
+if fitted is not None:
+    lines.append(f"the body-fitted mesh has {n(fitted)} hexes ({n(get('hexfit.core_elements'))} "
+                 f"core, the rest one buffer layer on the surface), "
+                 f"{'none' if get('hexfit.inverted', 0) == 0 else n(get('hexfit.inverted'))} "
+                 f"inverted, min scaled Jacobian {n(get('hexfit.min_scaled_jacobian', 0.0))}, "
+                 f"{pct2(get('hexfit.sj_below_0_3', 0.0))} below 0.3, its boundary within "
+                 f"{pct2(get('hexfit.hausdorff', 0.0))} of the surface's diagonal, its volume "
+                 f"{pct2(get('hexfit.volume_error', 0.0))} off")
 say = lambda text: print(textwrap.fill(text, 92, break_on_hyphens=False))
 print()
 say(f"run-example: {case} done in {seconds} s: " + "; ".join(lines) + ".")
@@ -166,6 +179,9 @@ if "field.omf" in files:
 look = []
 if "metric.vtu" in files:
     look.append(f"ParaView: {rel(out)}/metric.vtu, Tensor Glyph on `metric`")
+if "hex_mesh.vtu" in files:
+    look.append(f"xvfb-run -a /usr/bin/python3 tools/render_hex.py {rel(out)} hex_mesh.png "
+                "--fit --keep-below z 0")
 if "hex_interior.vtu" in files:
     look.append(f"xvfb-run -a /usr/bin/python3 tools/render_hex.py {rel(out)} hex.png")
 elif "surface.vtp" in files:

@@ -10,6 +10,7 @@ namespace {
 
 constexpr double kDistanceWeight = 4;  // path cost: length + this × distance to the curve
 constexpr double kReach = 2;           // path vertices within this × mean edge of the curve
+constexpr double kFacingReach = 3;     // facing triangles sought within this × mean edge
 constexpr double kTurn = 4;            // length factor of a step along a second side of a quad
 
 // The boundary's vertex graph (CSR) and quads, from the quads with one hex.
@@ -86,15 +87,56 @@ Vec3 point(const HexMesh& mesh, Index v) {
   return mesh.V.row(v).transpose();
 }
 
+// The closest point of `tree`'s surface to p among the triangles facing the way n does
+// (n_t · n > 0) within `reach` of p; the plain closest point when none does. On a wall
+// thinner than the mesh, a vertex then lands on its own side, not on the far face.
+spatial::MeshPoint facing_closest(const spatial::TriangleBVH& tree, const Vec3& p, const Vec3& n,
+                                  double reach) {
+  const surface::TriangleMesh& m = tree.mesh();
+  Box3 box;
+  box.extend(p - Vec3::Constant(reach));
+  box.extend(p + Vec3::Constant(reach));
+  spatial::MeshPoint best;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (Index f : tree.triangles_with_bounds_overlapping(box)) {
+    const Vec3 a = m.corner(f, 0), b = m.corner(f, 1), c = m.corner(f, 2);
+    if (!((b - a).cross(c - a).dot(n) > 0)) continue;
+    const spatial::ClosestPoint q = spatial::closest_point_on_triangle(p, a, b, c);
+    if (q.squared_distance < best.distance) {
+      best.distance = q.squared_distance;
+      best.point = q.point;
+      best.triangle = f;
+    }
+  }
+  return best.triangle >= 0 ? best : tree.closest_point(p);
+}
+
+// Each boundary vertex's outward normal: the sum of its quads' area vectors, normalised.
+std::vector<Vec3> vertex_normals(const HexMesh& mesh, const BoundaryGraph& g) {
+  std::vector<Vec3> n(size_t(mesh.vertices()), Vec3::Zero());
+  for (Index q = 0; q < Index(g.quad.rows()); ++q) {
+    const Vec3 a = point(mesh, g.quad(q, 0)), b = point(mesh, g.quad(q, 1)),
+               c = point(mesh, g.quad(q, 2)), d = point(mesh, g.quad(q, 3));
+    const Vec3 area = 0.5 * (c - a).cross(d - b);
+    for (int k = 0; k < 4; ++k) n[size_t(g.quad(q, k))] += area;
+  }
+  for (Vec3& v : n)
+    if (v.norm() > 0) v.normalize();
+  return n;
+}
+
 // Step 0: each boundary quad's patch, that of the surface point closest to its centre.
 std::vector<Index> quad_patches(const HexMesh& mesh, const BoundaryGraph& g,
-                                const spatial::TriangleBVH& bvh, const PatchSurfaces& patches) {
+                                const spatial::TriangleBVH& bvh, const PatchSurfaces& patches,
+                                double reach) {
   std::vector<Index> patch(size_t(g.quad.rows()));
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(g.quad.rows()); ++q) {
-    Vec3 c = Vec3::Zero();
-    for (int k = 0; k < 4; ++k) c += point(mesh, g.quad(q, k));
-    patch[size_t(q)] = patches.tri2patch[size_t(bvh.closest_point(c / 4).triangle)];
+    const Vec3 a = point(mesh, g.quad(q, 0)), b = point(mesh, g.quad(q, 1)),
+               c = point(mesh, g.quad(q, 2)), d = point(mesh, g.quad(q, 3));
+    const Vec3 n = (c - a).cross(d - b);
+    const Index t = facing_closest(bvh, (a + b + c + d) / 4, n, reach).triangle;
+    patch[size_t(q)] = patches.tri2patch[size_t(t)];
   }
   return patch;
 }
@@ -251,8 +293,10 @@ BoundaryFit fit_boundary(HexMesh& mesh, const spatial::TriangleBVH& bvh, const F
   fit.boundary_vertices = Index(g.vertices.size());
   std::vector<Index> quad_patch;
   fit.patch.assign(size_t(mesh.vertices()), -1);
+  fit.normal = vertex_normals(mesh, g);
+  fit.reach = kFacingReach * g.mean_edge;
   if (patches && patches->bvh.size() > 1) {
-    quad_patch = quad_patches(mesh, g, bvh, *patches);
+    quad_patch = quad_patches(mesh, g, bvh, *patches, fit.reach);
     fit.patch = vertex_patches(mesh, g, quad_patch);
   }
   std::vector<double> moved(g.vertices.size(), 0);
@@ -261,7 +305,7 @@ BoundaryFit fit_boundary(HexMesh& mesh, const spatial::TriangleBVH& bvh, const F
     const Index v = g.vertices[size_t(i)];
     const Index patch = fit.patch[size_t(v)];
     const auto& tree = patch >= 0 ? *patches->bvh[size_t(patch)] : bvh;
-    const Vec3 p = tree.closest_point(point(mesh, v)).point;
+    const Vec3 p = facing_closest(tree, point(mesh, v), fit.normal[size_t(v)], fit.reach).point;
     moved[size_t(i)] = (p - point(mesh, v)).norm();
     mesh.V.row(v) = p.transpose();
     fit.role[size_t(v)] = VertexRole::surface;
@@ -295,7 +339,9 @@ Vec3 SurfaceProjector::project(Index vertex, const Vec3& p) const {
   switch (fit_.role[size_t(vertex)]) {
     case VertexRole::surface: {
       const Index patch = fit_.patch[size_t(vertex)];
-      return (patch >= 0 ? *patches_->bvh[size_t(patch)] : bvh_).closest_point(p).point;
+      return facing_closest(patch >= 0 ? *patches_->bvh[size_t(patch)] : bvh_, p,
+                            fit_.normal[size_t(vertex)], fit_.reach)
+          .point;
     }
     case VertexRole::curve:
       return features_.curves[size_t(fit_.curve[size_t(vertex)])].closest_point(p);

@@ -6,7 +6,9 @@
 //     whose quads took one patch keeps to that patch (its own BVH), so that no face folds
 //     over a sharp edge by a vertex projected onto the far side;
 //  1. every boundary vertex moves to its closest surface point (its patch's, if it has
-//     one);
+//     one) among the triangles facing the way its quads do (within 3 mean edge lengths;
+//     the plain closest point if none): on a wall thinner than the mesh a vertex lands on
+//     its own side, not on the far face; the optimiser's projector does the same;
 //  2. each feature corner takes the nearest boundary vertex not yet taken, which is put
 //     on it and fixed;
 //  3. each feature curve takes a chain of boundary edges between its two corners' vertices
@@ -43,6 +45,8 @@ struct BoundaryFit {
   std::vector<VertexRole> role;  ///< #V
   std::vector<Index> curve;      ///< #V: the curve a curve vertex keeps to, else -1
   std::vector<Index> patch;      ///< #V: the patch a surface vertex keeps to, else -1
+  std::vector<Vec3> normal;      ///< #V: a boundary vertex's outward normal (its quads')
+  double reach = 0;              ///< how far facing triangles are sought
   Index boundary_vertices = 0;
   Index corners = 0, corners_captured = 0;
   Index curves = 0, curves_captured = 0;
