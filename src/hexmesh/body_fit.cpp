@@ -11,6 +11,8 @@
 namespace octometric::hexmesh {
 namespace {
 
+constexpr int kReleaseRounds = 2;  // optimisations again after releasing features
+
 Vec3 point(const HexMesh& mesh, Index v) {
   return mesh.V.row(v).transpose();
 }
@@ -57,6 +59,26 @@ Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
   Mat3 W;
   for (int k = 0; k < 3; ++k) W.col(k) = Q.col(k) / std::sqrt(M.quadratic(Q.col(k)));
   return W;
+}
+
+// Validity before features: the curve and corner vertices of hexes the untangling left
+// inverted become surface vertices (their curves no longer captured). Returns how many.
+Index release_features(const HexMesh& mesh, const std::vector<Index>& inverted, BoundaryFit& b) {
+  Index released = 0;
+  for (Index h : inverted)
+    for (int k = 0; k < 8; ++k) {
+      const Index v = mesh.H(h, k);
+      const VertexRole r = b.role[size_t(v)];
+      if (r != VertexRole::curve && r != VertexRole::fixed) continue;
+      if (r == VertexRole::curve) b.dropped_curve[size_t(b.curve[size_t(v)])] = 1;
+      if (r == VertexRole::fixed && b.corner_of[size_t(v)] >= 0) --b.corners_captured;
+      if (r == VertexRole::fixed) b.corner_of[size_t(v)] = -1;
+      b.role[size_t(v)] = VertexRole::surface;
+      b.curve[size_t(v)] = -1;
+      ++released;
+    }
+  b.released_vertices += released;
+  return released;
 }
 
 }  // namespace
@@ -113,6 +135,20 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   clock.restart();
   const SurfaceProjector projector(bvh, features, fit.boundary, patches);
   fit.optimize = optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
+  for (int round = 0; round < kReleaseRounds && !fit.optimize.still_inverted.empty(); ++round) {
+    if (release_features(fit.mesh, fit.optimize.still_inverted, fit.boundary) == 0) break;
+    const OptimizeReport again =
+        optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
+    fit.optimize.vertex_updates += again.vertex_updates;
+    fit.optimize.still_inverted = again.still_inverted;
+    fit.optimize.inverted_after = again.inverted_after;
+    fit.optimize.converged = again.converged;
+  }
+  for (size_t c = 0; c < features.curves.size(); ++c)
+    if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {
+      --fit.boundary.curves_captured;
+      fit.boundary.missed_length += features.curves[c].length();
+    }
   fit.optimize_s = clock.seconds();
   fit.scaled_jacobian = min_scaled_jacobians(fit.mesh);
   return fit;

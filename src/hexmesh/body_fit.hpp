@@ -13,7 +13,10 @@
 //     metric length 1 in M at its centroid, W = Q diag(1 / sqrt(q_kᵀ M q_k)). Not
 //     M^(−1/2): a unit cube of the metric in another orientation than M's axes is a
 //     sheared hex, and asking for it lowers the scaled Jacobian where the grid's
-//     axes and the metric's differ.
+//     axes and the metric's differ. Validity before features: when hexes stay inverted,
+//     the curve and corner vertices among their corners become plain surface vertices
+//     (their curves no longer count as captured) and the optimisation runs again, twice
+//     at most.
 #include <cstdint>
 #include <vector>
 

@@ -93,6 +93,13 @@ Vec3 point(const HexMesh& mesh, Index v) {
 spatial::MeshPoint facing_closest(const spatial::TriangleBVH& tree, const Vec3& p, const Vec3& n,
                                   double reach) {
   const surface::TriangleMesh& m = tree.mesh();
+  const spatial::MeshPoint plain = tree.closest_point(p);
+  if (plain.triangle < 0) return plain;
+  {
+    const Vec3 a = m.corner(plain.triangle, 0), b = m.corner(plain.triangle, 1),
+               c = m.corner(plain.triangle, 2);
+    if ((b - a).cross(c - a).dot(n) > 0) return plain;  // facing already: the common case
+  }
   Box3 box;
   box.extend(p - Vec3::Constant(reach));
   box.extend(p + Vec3::Constant(reach));
@@ -108,7 +115,7 @@ spatial::MeshPoint facing_closest(const spatial::TriangleBVH& tree, const Vec3& 
       best.triangle = f;
     }
   }
-  return best.triangle >= 0 ? best : tree.closest_point(p);
+  return best.triangle >= 0 ? best : plain;
 }
 
 // Each boundary vertex's outward normal: the sum of its quads' area vectors, normalised.
@@ -258,6 +265,7 @@ std::vector<Index> capture_corners(HexMesh& mesh, const BoundaryGraph& g,
     if (v < 0) continue;
     vertex_of[c] = v;
     fit.role[size_t(v)] = VertexRole::fixed;
+    fit.corner_of[size_t(v)] = Index(c);
     mesh.V.row(v) = features.corners[c].transpose();
     ++fit.corners_captured;
   }
@@ -294,6 +302,9 @@ BoundaryFit fit_boundary(HexMesh& mesh, const spatial::TriangleBVH& bvh, const F
   std::vector<Index> quad_patch;
   fit.patch.assign(size_t(mesh.vertices()), -1);
   fit.normal = vertex_normals(mesh, g);
+  fit.corner_of.assign(size_t(mesh.vertices()), -1);
+  fit.captured.assign(features.curves.size(), 0);
+  fit.dropped_curve.assign(features.curves.size(), 0);
   fit.reach = kFacingReach * g.mean_edge;
   if (patches && patches->bvh.size() > 1) {
     quad_patch = quad_patches(mesh, g, bvh, *patches, fit.reach);
@@ -328,7 +339,7 @@ BoundaryFit fit_boundary(HexMesh& mesh, const spatial::TriangleBVH& bvh, const F
       }
     }
     if (s >= 0 && t >= 0 && capture_curve(mesh, g, curve, Index(c), s, t, fit))
-      ++fit.curves_captured;
+      ++fit.curves_captured, fit.captured[c] = 1;
     else
       fit.missed_length += length;
   }

@@ -42,11 +42,15 @@ struct PatchSurfaces {
 PatchSurfaces patch_surfaces(const surface::TriangleMesh& surface, const surface::Patches& patches);
 
 struct BoundaryFit {
-  std::vector<VertexRole> role;  ///< #V
-  std::vector<Index> curve;      ///< #V: the curve a curve vertex keeps to, else -1
-  std::vector<Index> patch;      ///< #V: the patch a surface vertex keeps to, else -1
-  std::vector<Vec3> normal;      ///< #V: a boundary vertex's outward normal (its quads')
-  double reach = 0;              ///< how far facing triangles are sought
+  std::vector<VertexRole> role;     ///< #V
+  std::vector<Index> curve;         ///< #V: the curve a curve vertex keeps to, else -1
+  std::vector<Index> patch;         ///< #V: the patch a surface vertex keeps to, else -1
+  std::vector<Vec3> normal;         ///< #V: a boundary vertex's outward normal (its quads')
+  double reach = 0;                 ///< how far facing triangles are sought
+  std::vector<Index> corner_of;     ///< #V: the feature corner a fixed vertex sits on, else -1
+  std::vector<char> captured;       ///< per curve: a chain was found
+  std::vector<char> dropped_curve;  ///< per curve: released after all (body_fit.hpp)
+  Index released_vertices = 0;      ///< curve and corner vertices released (body_fit.hpp)
   Index boundary_vertices = 0;
   Index corners = 0, corners_captured = 0;
   Index curves = 0, curves_captured = 0;

@@ -88,6 +88,7 @@ void HexFitStage::record(Summary& summary) const {
   summary.set("hexfit.feature_curves", f.boundary.curves);
   summary.set("hexfit.feature_curves_captured", f.boundary.curves_captured);
   summary.set("hexfit.feature_length_missed", f.boundary.missed_length);
+  summary.set("hexfit.feature_vertices_released", f.boundary.released_vertices);
   summary.set("hexfit.metric_length_in_range", stats.fraction_in_range);
   summary.set("hexfit.metric_length_short", stats.fraction_short);
   summary.set("hexfit.metric_length_long", stats.fraction_long);
