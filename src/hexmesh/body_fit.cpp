@@ -40,14 +40,10 @@ void follow_projection(HexMesh& mesh, const std::vector<int>& layer, const Point
     }
 }
 
-// The hex's own axes: the rotation of the polar decomposition J = Q P of its Jacobian at
-// the centre, J = [x_ξ, x_η, x_ζ] (identity when J is singular or folded).
+// The hex's own axes: the rotation of the polar decomposition J = Q P of its centre
+// Jacobian (identity when J is singular or folded).
 Mat3 hex_frame(const HexMesh& mesh, Index h) {
-  auto x = [&](int c) -> Vec3 { return point(mesh, mesh.H(h, c)); };
-  Mat3 J;
-  J.col(0) = (x(1) + x(2) + x(5) + x(6) - x(0) - x(3) - x(4) - x(7)) / 4;
-  J.col(1) = (x(2) + x(3) + x(6) + x(7) - x(0) - x(1) - x(4) - x(5)) / 4;
-  J.col(2) = (x(4) + x(5) + x(6) + x(7) - x(0) - x(1) - x(2) - x(3)) / 4;
+  const Mat3 J = centre_jacobian(mesh, h);
   if (!(J.determinant() > 0)) return Mat3::Identity();
   const Eigen::JacobiSVD<Mat3> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();

@@ -1,9 +1,11 @@
 #include "hexmesh/boundary_fit.hpp"
 
 #include <algorithm>
-#include <array>
 #include <limits>
 #include <queue>
+#include <utility>
+
+#include "hexmesh/fit_measures.hpp"
 
 namespace octometric::hexmesh {
 namespace {
@@ -25,32 +27,24 @@ struct BoundaryGraph {
 };
 
 BoundaryGraph boundary_graph(const HexMesh& mesh) {
-  const HexFaces faces = build_faces(mesh);
   BoundaryGraph g;
-  std::vector<std::array<Index, 3>> edges;  // (a, b, boundary quad)
-  Index nq = 0;
-  for (Index q = 0; q < Index(faces.quad.rows()); ++q) nq += faces.face2hex(q, 1) < 0;
-  g.quad.resize(nq, 4);
-  for (Index q = 0, b = 0; q < Index(faces.quad.rows()); ++q) {
-    if (faces.face2hex(q, 1) >= 0) continue;
-    g.quad.row(b) = faces.quad.row(q);
+  g.quad = boundary_quads(mesh);
+  const Index nq = Index(g.quad.rows());
+  std::vector<std::pair<Index, Index>> edges;  // directed, both ways
+  for (Index q = 0; q < nq; ++q)
     for (int k = 0; k < 4; ++k) {
-      const Index u = faces.quad(q, k), w = faces.quad(q, (k + 1) % 4);
-      edges.push_back({u, w, b});
-      edges.push_back({w, u, b});
+      const Index u = g.quad(q, k), w = g.quad(q, (k + 1) % 4);
+      edges.emplace_back(u, w);
+      edges.emplace_back(w, u);
     }
-    ++b;
-  }
   std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   g.start.assign(size_t(mesh.vertices()) + 1, 0);
   double total = 0;
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i + 1;
-    while (j < edges.size() && edges[j][0] == edges[i][0] && edges[j][1] == edges[i][1]) ++j;
-    ++g.start[size_t(edges[i][0]) + 1];
-    g.next.push_back(edges[i][1]);
-    total += (mesh.V.row(edges[i][0]) - mesh.V.row(edges[i][1])).norm();
-    i = j;
+  for (const auto& [a, b] : edges) {
+    ++g.start[size_t(a) + 1];
+    g.next.push_back(b);
+    total += (mesh.V.row(a) - mesh.V.row(b)).norm();
   }
   for (size_t v = 0; v < size_t(mesh.vertices()); ++v) {
     if (g.start[v + 1] > 0) g.vertices.push_back(Index(v));

@@ -6,6 +6,7 @@
 
 #include "core/assert.hpp"
 #include "core/disjoint_sets.hpp"
+#include "hexmesh/quality.hpp"
 #include "hexmesh/vertex_hexes.hpp"
 
 namespace octometric::hexmesh {
@@ -34,16 +35,6 @@ int face_classes(const HexMesh& mesh, std::span<const Index> hexes) {
     for (size_t j = i + 1; j < hexes.size(); ++j)
       if (share_face(mesh, hexes[i], hexes[j]) && unite_sets(parent, Index(i), Index(j))) --classes;
   return classes;
-}
-
-// The volume of hex h from its Jacobian at the centre (exact for a parallelepiped):
-// V = det[x_ξ, x_η, x_ζ] with x_ξ = (x1 + x2 + x5 + x6 − x0 − x3 − x4 − x7) / 4, ….
-double centre_volume(const HexMesh& mesh, Index h) {
-  auto x = [&](int c) -> Vec3 { return mesh.V.row(mesh.H(h, c)).transpose(); };
-  const Vec3 a = (x(1) + x(2) + x(5) + x(6) - x(0) - x(3) - x(4) - x(7)) / 4;
-  const Vec3 b = (x(2) + x(3) + x(6) + x(7) - x(0) - x(1) - x(4) - x(5)) / 4;
-  const Vec3 c = (x(4) + x(5) + x(6) + x(7) - x(0) - x(1) - x(2) - x(3)) / 4;
-  return std::abs(a.dot(b.cross(c)));
 }
 
 struct Split {
@@ -93,7 +84,8 @@ std::vector<Index> defect_at(const HexMesh& mesh, const VertexHexes& vh,
 void repair_defect(const HexMesh& mesh, const std::vector<Index>& hexes, bool add_only,
                    std::vector<std::uint8_t>& in_core, CoreReport& report) {
   double add = 0, remove = 0;
-  for (Index h : hexes) (in_core[size_t(h)] ? remove : add) += centre_volume(mesh, h);
+  for (Index h : hexes)
+    (in_core[size_t(h)] ? remove : add) += std::abs(centre_jacobian(mesh, h).determinant());
   const bool adding = add_only || add <= remove;
   for (Index h : hexes) {
     if (bool(in_core[size_t(h)]) == adding) continue;

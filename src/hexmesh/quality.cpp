@@ -31,6 +31,15 @@ double min_scaled_jacobian(const HexMesh& mesh, Index h) {
   return worst;
 }
 
+Mat3 centre_jacobian(const HexMesh& mesh, Index h) {
+  auto x = [&](int c) -> Vec3 { return mesh.V.row(mesh.H(h, c)).transpose(); };
+  Mat3 J;
+  J.col(0) = (x(1) + x(2) + x(5) + x(6) - x(0) - x(3) - x(4) - x(7)) / 4;
+  J.col(1) = (x(2) + x(3) + x(6) + x(7) - x(0) - x(1) - x(4) - x(5)) / 4;
+  J.col(2) = (x(4) + x(5) + x(6) + x(7) - x(0) - x(1) - x(2) - x(3)) / 4;
+  return J;
+}
+
 std::vector<double> min_scaled_jacobians(const HexMesh& mesh) {
   std::vector<double> out(size_t(mesh.hexes()));
 #pragma omp parallel for schedule(static) if (mesh.hexes() >= 4096)

@@ -10,6 +10,11 @@ namespace octometric::hexmesh {
 /// corner has zero length.
 double min_scaled_jacobian(const HexMesh& mesh, Index h);
 
+/// The Jacobian of hex h's trilinear map at its centre, J = [x_ξ, x_η, x_ζ] with
+/// x_ξ = (x1 + x2 + x5 + x6 − x0 − x3 − x4 − x7) / 4 and so on (det J: the volume of a
+/// parallelepiped, the hex's own axes as columns).
+Mat3 centre_jacobian(const HexMesh& mesh, Index h);
+
 /// min_scaled_jacobian of every hex (#H), in parallel.
 std::vector<double> min_scaled_jacobians(const HexMesh& mesh);
 

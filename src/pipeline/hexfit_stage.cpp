@@ -71,11 +71,9 @@ void HexFitStage::record(Summary& summary) const {
   summary.set("hexfit.sj_below_0_2", below[0]);
   summary.set("hexfit.sj_below_0_3", below[1]);
   summary.set("hexfit.sj_below_0_5", below[2]);
-  summary.set("hexfit.hausdorff", diagonal > 0 ? hausdorff.hausdorff / diagonal : 0.0);
-  summary.set("hexfit.hausdorff_mesh_to_surface",
-              diagonal > 0 ? hausdorff.mesh_to_surface_max / diagonal : 0.0);
-  summary.set("hexfit.hausdorff_surface_to_mesh",
-              diagonal > 0 ? hausdorff.surface_to_mesh_max / diagonal : 0.0);
+  summary.set("hexfit.hausdorff", relative(hausdorff.hausdorff));
+  summary.set("hexfit.hausdorff_mesh_to_surface", relative(hausdorff.mesh_to_surface_max));
+  summary.set("hexfit.hausdorff_surface_to_mesh", relative(hausdorff.surface_to_mesh_max));
   summary.set("hexfit.hausdorff_absolute", hausdorff.hausdorff);
   const Vec3& w = hausdorff.worst_point;
   summary.set("hexfit.hausdorff_where", std::vector<double>{w[0], w[1], w[2]});
@@ -114,10 +112,10 @@ void HexFitStage::log() const {
                          " core), " + std::to_string(stats.inverted) +
                          " inverted, scaled Jacobian " + decimals(stats.min_scaled_jacobian) +
                          " min " + decimals(stats.mean_scaled_jacobian) + " mean; Hausdorff " +
-                         percent(diagonal > 0 ? hausdorff.hausdorff / diagonal : 0.0) +
-                         " of the diagonal, volume " + percent(volume_error()) + "; " +
-                         std::to_string(b.curves_captured) + " of " + std::to_string(b.curves) +
-                         " feature curves captured; " + std::to_string(seconds) + " s");
+                         percent(relative(hausdorff.hausdorff)) + " of the diagonal, volume " +
+                         percent(volume_error()) + "; " + std::to_string(b.curves_captured) +
+                         " of " + std::to_string(b.curves) + " feature curves captured; " +
+                         std::to_string(seconds) + " s");
 }
 
 }  // namespace octometric::pipeline

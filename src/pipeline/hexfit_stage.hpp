@@ -26,6 +26,8 @@ struct HexFitStage {
   double measure_s = 0, seconds = 0;
   double peak_rss_mb = 0;
 
+  /// A length of the surface's bounding-box diagonal (0 for an empty box).
+  double relative(double length) const { return diagonal > 0 ? length / diagonal : 0.0; }
   double volume_error() const {
     return surface_volume != 0 ? (volume - surface_volume) / surface_volume : 0.0;
   }
