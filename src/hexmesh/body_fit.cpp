@@ -7,11 +7,13 @@
 #include "core/stopwatch.hpp"
 #include "hexmesh/extract_hexes.hpp"
 #include "hexmesh/quality.hpp"
+#include "hexmesh/vertex_hexes.hpp"
 
 namespace octometric::hexmesh {
 namespace {
 
-constexpr int kReleaseRounds = 2;  // optimisations again after releasing features
+constexpr int kReleaseRounds = 6;       // optimisations again after releasing features, at most
+constexpr double kReleaseBelow = 0.05;  // features released around hexes below this quality
 
 Vec3 point(const HexMesh& mesh, Index v) {
   return mesh.V.row(v).transpose();
@@ -57,22 +59,37 @@ Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
   return W;
 }
 
-// Validity before features: the curve and corner vertices of hexes the untangling left
-// inverted become surface vertices (their curves no longer captured). Returns how many.
-Index release_features(const HexMesh& mesh, const std::vector<Index>& inverted, BoundaryFit& b) {
+// The hexes whose min scaled Jacobian is below `quality` (the measure the output is judged by).
+std::vector<Index> hexes_below(const HexMesh& mesh, double quality) {
+  const std::vector<double> sj = min_scaled_jacobians(mesh);
+  std::vector<Index> out;
+  for (Index h = 0; h < mesh.hexes(); ++h)
+    if (!(sj[size_t(h)] >= quality)) out.push_back(h);
+  return out;
+}
+
+// Validity before features: the curve and corner vertices of the hexes the optimisation
+// left inverted or nearly flat (`poor`) and of the hexes sharing a vertex with them (a fold
+// at a feature is often held by the feature's next vertex, one hex away) become surface
+// vertices, their curves no longer captured. Returns how many.
+Index release_features(const HexMesh& mesh, const std::vector<Index>& poor, BoundaryFit& b) {
+  const VertexHexes around = vertex_hexes(mesh);
+  std::vector<char> near(size_t(mesh.vertices()), 0);
+  for (Index h : poor)
+    for (int k = 0; k < 8; ++k)
+      for (Index g : around.around(mesh.H(h, k)))
+        for (int j = 0; j < 8; ++j) near[size_t(mesh.H(g, j))] = 1;
   Index released = 0;
-  for (Index h : inverted)
-    for (int k = 0; k < 8; ++k) {
-      const Index v = mesh.H(h, k);
-      const VertexRole r = b.role[size_t(v)];
-      if (r != VertexRole::curve && r != VertexRole::fixed) continue;
-      if (r == VertexRole::curve) b.dropped_curve[size_t(b.curve[size_t(v)])] = 1;
-      if (r == VertexRole::fixed && b.corner_of[size_t(v)] >= 0) --b.corners_captured;
-      if (r == VertexRole::fixed) b.corner_of[size_t(v)] = -1;
-      b.role[size_t(v)] = VertexRole::surface;
-      b.curve[size_t(v)] = -1;
-      ++released;
-    }
+  for (Index v = 0; v < mesh.vertices(); ++v) {
+    const VertexRole r = b.role[size_t(v)];
+    if (!near[size_t(v)] || (r != VertexRole::curve && r != VertexRole::fixed)) continue;
+    if (r == VertexRole::curve) b.dropped_curve[size_t(b.curve[size_t(v)])] = 1;
+    if (r == VertexRole::fixed && b.corner_of[size_t(v)] >= 0) --b.corners_captured;
+    if (r == VertexRole::fixed) b.corner_of[size_t(v)] = -1;
+    b.role[size_t(v)] = VertexRole::surface;
+    b.curve[size_t(v)] = -1;
+    ++released;
+  }
   b.released_vertices += released;
   return released;
 }
@@ -131,8 +148,9 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   clock.restart();
   const SurfaceProjector projector(bvh, features, fit.boundary, patches);
   fit.optimize = optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
-  for (int round = 0; round < kReleaseRounds && !fit.optimize.still_inverted.empty(); ++round) {
-    if (release_features(fit.mesh, fit.optimize.still_inverted, fit.boundary) == 0) break;
+  for (int round = 0; round < kReleaseRounds; ++round) {
+    const std::vector<Index> poor = hexes_below(fit.mesh, kReleaseBelow);
+    if (poor.empty() || release_features(fit.mesh, poor, fit.boundary) == 0) break;
     const OptimizeReport again =
         optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
     fit.optimize.vertex_updates += again.vertex_updates;

@@ -13,10 +13,11 @@
 //     metric length 1 in M at its centroid, W = Q diag(1 / sqrt(q_kᵀ M q_k)). Not
 //     M^(−1/2): a unit cube of the metric in another orientation than M's axes is a
 //     sheared hex, and asking for it lowers the scaled Jacobian where the grid's
-//     axes and the metric's differ. Validity before features: when hexes stay inverted,
-//     the curve and corner vertices among their corners become plain surface vertices
-//     (their curves no longer count as captured) and the optimisation runs again, twice
-//     at most.
+//     axes and the metric's differ. Validity before features: when hexes stay inverted
+//     or nearly flat (min scaled Jacobian < 0.05), the curve and corner vertices of
+//     those hexes and of the hexes sharing a vertex with them become plain surface
+//     vertices (their curves no longer count as captured) and the optimisation runs
+//     again, 6 times at most.
 #include <cstdint>
 #include <vector>
 

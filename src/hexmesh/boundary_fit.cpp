@@ -13,7 +13,6 @@ namespace {
 constexpr double kDistanceWeight = 4;  // path cost: length + this × distance to the curve
 constexpr double kReach = 2;           // path vertices within this × mean edge of the curve
 constexpr double kFacingReach = 3;     // facing triangles sought within this × mean edge
-constexpr double kTurn = 4;            // length factor of a step along a second side of a quad
 
 // The boundary's vertex graph (CSR) and quads, from the quads with one hex.
 struct BoundaryGraph {
@@ -63,7 +62,7 @@ BoundaryGraph boundary_graph(const HexMesh& mesh) {
 }
 
 // u, v and w are corners of one boundary quad: a chain u → v → w would run along two
-// sides of it, a face with a straight angle at v once the chain is on the curve.
+// sides of it, a face with a straight angle at v once the chain is on the curve (not taken).
 bool one_quad(const BoundaryGraph& g, Index u, Index v, Index w) {
   for (size_t i = g.quad_start[size_t(v)]; i < g.quad_start[size_t(v) + 1]; ++i) {
     const Index q = g.quads[i];
@@ -173,8 +172,10 @@ Index nearest_free(const HexMesh& mesh, const BoundaryGraph& g, const std::vecto
   return best;
 }
 
-// The cheapest chain from s to t through surface vertices near the curve (Dijkstra, ties
-// by vertex id); empty if none. `banned` vertices are not entered (t excepted).
+// The cheapest chain from s to t through surface vertices near the curve (Dijkstra on the
+// vertices, ties by vertex id); empty if none. `banned` vertices are not entered (t
+// excepted), nor is a step along a second side of the quad the last step ran along
+// (checked against the settled predecessor) taken.
 std::vector<Index> chain(const HexMesh& mesh, const BoundaryGraph& g,
                          const std::vector<VertexRole>& role, const FeatureCurve& curve, Index s,
                          Index t, const std::vector<char>& banned) {
@@ -195,9 +196,8 @@ std::vector<Index> chain(const HexMesh& mesh, const BoundaryGraph& g,
       if (w != t && (role[size_t(w)] != VertexRole::surface || banned[size_t(w)])) continue;
       const double off = (curve.closest_point(point(mesh, w)) - point(mesh, w)).norm();
       if (w != t && off > reach) continue;
-      const double length = (point(mesh, w) - point(mesh, v)).norm();
-      const bool turn = from[size_t(v)] >= 0 && one_quad(g, from[size_t(v)], v, w);
-      const double next = c + length * (turn ? kTurn : 1) + kDistanceWeight * off;
+      if (from[size_t(v)] >= 0 && one_quad(g, from[size_t(v)], v, w)) continue;
+      const double next = c + (point(mesh, w) - point(mesh, v)).norm() + kDistanceWeight * off;
       if (next < cost[size_t(w)]) {
         cost[size_t(w)] = next;
         from[size_t(w)] = v;

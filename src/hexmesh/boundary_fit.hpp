@@ -14,12 +14,13 @@
 //  3. each feature curve takes a chain of boundary edges between its two corners' vertices
 //     (a closed loop: from the vertex nearest its start, through the one nearest its
 //     middle, and back), the shortest path in the boundary's edge graph whose edges cost
-//     their length (× 4 for a step along a second side of the quad the last step ran
-//     along: such a face would get a straight angle on the curve) plus 4 × the distance
-//     of their far end from the curve, through
+//     their length plus 4 × the distance of their far end from the curve, through
 //     vertices that are neither corners nor on another curve and lie within 2 mean
-//     boundary edge lengths of the curve; the chain's vertices move onto the curve and
-//     keep to it. A curve without such a chain is not captured (counted, with length).
+//     boundary edge lengths of the curve, and never along a second side of the quad the
+//     last step ran along (that face would get three vertices on the curve, a straight
+//     angle, and flatten: validity before features); the chain's vertices move onto the
+//     curve and keep to it. A curve without such a chain is not captured (counted, with
+//     length).
 // The roles and the projector are what the optimiser (hex_optimize.hpp) keeps the
 // vertices to: interior free, surface on the surface, curve on its curve, corner fixed.
 #include <memory>

@@ -80,11 +80,14 @@ TEST_CASE("run --hex.fit refuses an open surface, and fails cleanly when hexes s
   CHECK(refused.err.find("open.stl: --hex.fit: the surface is not closed") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(t / "o" / "hex_mesh.vtu"));
 
-  // A plate one core hex thick under its captured rims: the untangling leaves hexes
-  // inverted (a limit of today's buffer layer, doc/hexmesh.md).
-  surface::write_stl_binary(t / "plate.stl", shapes::box(Vec3::Zero(), Vec3(4, 4, 0.2), 8));
-  const auto failed = run_cli("run " + quote(t / "plate.stl") + " --out " + quote(t / "p") +
-                              " --hex.grid-from-field --metric.gradation 0.3 --hex.fit true");
+  // Two plates with a gap thinner than the cells, the untangling capped at one sweep per
+  // phase: hexes stay inverted, and the run fails with them in hexfit_inverted.vtu.
+  surface::write_stl_binary(
+      t / "plates.stl", shapes::concatenate(shapes::box(Vec3::Zero(), Vec3(4, 4, 0.3), 4),
+                                            shapes::box(Vec3(0, 0, 0.32), Vec3(4, 4, 0.62), 4)));
+  const auto failed = run_cli("run " + quote(t / "plates.stl") + " --out " + quote(t / "p") +
+                              " --hex.grid-from-field --metric.gradation 0.3 --hex.fit true"
+                              " --hex.fit-max-iterations 1");
   CHECK(failed.exit_code == 1);
   CHECK(failed.err.find("hexes the untangling could not repair") != std::string::npos);
   CHECK(std::filesystem::exists(t / "p" / "hexfit_inverted.vtu"));

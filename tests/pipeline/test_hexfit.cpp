@@ -33,7 +33,8 @@ struct Expected {
   double min_sj;          ///< the worst hex at least this
   double hausdorff;       ///< of the bounding-box diagonal, at most
   double volume;          ///< |relative volume error| at most
-  Index curves, corners;  ///< all captured
+  Index curves, corners;  ///< the surface's
+  Index captured = -1;    ///< curves captured (-1: all)
 };
 
 void check_fit(const surface::TriangleMesh& mesh, const char* name, Index target,
@@ -53,7 +54,8 @@ void check_fit(const surface::TriangleMesh& mesh, const char* name, Index target
   CHECK(summary.at("hexfit.hausdorff").get<double>() <= e.hausdorff);
   CHECK(std::abs(summary.at("hexfit.volume_error").get<double>()) <= e.volume);
   CHECK(summary.at("hexfit.feature_curves").get<Index>() == e.curves);
-  CHECK(summary.at("hexfit.feature_curves_captured").get<Index>() == e.curves);
+  CHECK(summary.at("hexfit.feature_curves_captured").get<Index>() ==
+        (e.captured < 0 ? e.curves : e.captured));
   CHECK(summary.at("hexfit.feature_corners_captured").get<Index>() == e.corners);
   // The core is the relocated grid's inside hexes (repaired), the buffer one layer hex
   // per core boundary quad.
@@ -69,8 +71,11 @@ TEST_CASE("hexfit: a cube is meshed exactly, its 12 edges and 8 corners captured
   check_fit(shapes::box(Vec3::Zero(), Vec3::Ones(), 8), "cube", 0, {0.5, 1e-12, 1e-12, 12, 8});
 }
 
-TEST_CASE("hexfit: a cylinder, its two rims captured") {
-  check_fit(shapes::cylinder(1.0, 3.0, 64, 12), "cylinder", 1500, {0.2, 0.005, 0.01, 2, 0});
+TEST_CASE("hexfit: a cylinder, whose rims a staircase cannot follow without flat faces") {
+  // Each rim is a loop the boundary's edges follow only by running along two sides of a
+  // quad at every convex corner of the staircase; such chains are not taken, so the rims
+  // are missed (measured: min scaled Jacobian 0.507, Hausdorff 2.4 % at a rim).
+  check_fit(shapes::cylinder(1.0, 3.0, 64, 12), "cylinder", 1500, {0.45, 0.03, 0.015, 2, 0, 0});
 }
 
 TEST_CASE("hexfit: a sphere") {
@@ -79,6 +84,24 @@ TEST_CASE("hexfit: a sphere") {
 
 TEST_CASE("hexfit: a torus") {
   check_fit(shapes::torus(2.0, 0.7, 96, 48), "torus", 3000, {0.3, 0.005, 0.01, 0, 0});
+}
+
+TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid") {
+  // At the field's own size the plate's rims are cells wide: chains that would flatten
+  // faces are not taken and curves whose vertices stay in poor hexes are released, so
+  // some rims are given up and every hex is valid (measured: min scaled Jacobian 0.18,
+  // Hausdorff 2.7 %, 8 of 12 curves).
+  set_log_quiet(true);
+  Summary summary;
+  const auto plate = shapes::box(Vec3::Zero(), Vec3(4, 4, 0.2), 8);
+  const auto run = pipeline::run_pipeline(plate, "plate", Stage::hex, fit_options(0), summary);
+  REQUIRE(run.hexfit);
+  INFO(summary.json().at("hexfit").dump());
+  const std::vector<double> sj = hexmesh::min_scaled_jacobians(run.hexfit->fit.mesh);
+  CHECK(*std::min_element(sj.begin(), sj.end()) >= 0.1);
+  CHECK(summary.at("hexfit.inverted").get<Index>() == 0);
+  CHECK(summary.at("hexfit.feature_curves_captured").get<Index>() >= 6);
+  CHECK(summary.at("hexfit.hausdorff").get<double>() <= 0.03);
 }
 
 TEST_CASE("hexfit: a surface that is not closed is refused with the reason") {
