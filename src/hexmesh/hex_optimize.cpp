@@ -275,15 +275,18 @@ double hex_min_scaled_jacobian(const HexPoints& x) {
   return worst;
 }
 
-// Phase 3's guard for v moving from p to q: every hex around v keeps its min scaled
-// Jacobian, or stays at least at quality_goal (so better hexes are not dragged down to the
-// worst), and none that was valid is inverted.
-bool no_hex_spoiled(const Problem& pb, Index v, const Vec3& p, const Vec3& q) {
+// Phase 3's guard for v moving from p to q, whose corners' smallest scaled Jacobian is
+// then `worst`: every hex around v keeps its min scaled Jacobian, or stays at least at
+// min(worst, quality_goal), and none that was valid is inverted: a max–min step, in which
+// a better hex may give up quality to the worst one, down to the worst's new value. (A
+// floor at the goal alone held a worst hex beside neighbours at exactly the goal.)
+bool no_hex_spoiled(const Problem& pb, Index v, const Vec3& p, const Vec3& q, double worst) {
+  const double floor = std::min(worst, pb.options.quality_goal);
   for (const Index h : pb.around.around(v)) {
     const int k = local_corner(pb.mesh, h, v);
     const double before = hex_min_scaled_jacobian(hex_points(pb.mesh, h, k, p));
     const double after = hex_min_scaled_jacobian(hex_points(pb.mesh, h, k, q));
-    if (after < std::min(before, pb.options.quality_goal)) return false;
+    if (after < std::min(before, floor)) return false;
   }
   return keeps_valid(pb, v, q);
 }
@@ -310,7 +313,8 @@ bool raise_worst(Problem& pb, Index v) {
   double t = 1;
   for (int i = 0; i <= pb.options.line_search_halvings; ++i, t *= 0.5) {
     const Vec3 q = constrained(pb, v, p + t * ascent);
-    if (local_scaled_jacobians(pb, v, q, m0)[0] > m0 && no_hex_spoiled(pb, v, p, q)) {
+    const double m1 = local_scaled_jacobians(pb, v, q, m0)[0];
+    if (m1 > m0 && no_hex_spoiled(pb, v, p, q, m1)) {
       pb.mesh.V.row(v) = q.transpose();
       return true;
     }

@@ -20,8 +20,8 @@
 //     inverse-symmetric size metric, Dobrev et al.'s TMOP; both 0 iff T is a rotation).
 //  3. worst — on the vertices of hexes whose min scaled Jacobian is below quality_goal, a
 //     few local max–min steps of the smallest corner scaled Jacobian around the vertex
-//     (up the gradient of a soft-min), taken only if no hex around the vertex loses
-//     quality below min(its own, quality_goal).
+//     (up the gradient of a soft-min), taken only if that smallest value rises and no hex
+//     around the vertex loses quality below min(its own, the new smallest, quality_goal).
 // μ is tmop_energy (hexmesh/tmop_energy.hpp) of T = W⁻¹ A, A the sample's Jacobian (at a
 // corner its three edge vectors in the order of quality.hpp, at the centre the trilinear
 // map's) and W the hex's target: T measures A in the target's space, so T is a rotation
@@ -75,7 +75,7 @@ struct OptimizeOptions {
   /// When phase 1 stalls with hexes inverted, continue it accepting any step that lowers
   /// the regularised energy (valid hexes may fold on the way); false: stop there.
   bool relaxed_untangling = true;
-  int worst_iterations = 10;      ///< sweeps of phase 3 at most (0: no phase 3)
+  int worst_iterations = 30;      ///< sweeps of phase 3 at most (0: no phase 3)
   int line_search_halvings = 12;  ///< step halvings before a vertex gives up its step
 
   void validate() const;  ///< throws BadOption naming the field
