@@ -14,6 +14,7 @@ namespace {
 
 constexpr int kReleaseRounds = 6;       // optimisations again after releasing features, at most
 constexpr double kReleaseBelow = 0.05;  // features released around hexes below this quality
+constexpr int kFreeRounds = 2;  // optimisations again after freeing boundary vertices, at most
 
 Vec3 point(const HexMesh& mesh, Index v) {
   return mesh.V.row(v).transpose();
@@ -59,12 +60,34 @@ Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
   return W;
 }
 
-// The hexes whose min scaled Jacobian is below `quality` (the measure the output is judged by).
-std::vector<Index> hexes_below(const HexMesh& mesh, double quality) {
+// Validity before the surface, the last resort: the boundary vertices of the hexes still
+// inverted once no feature is left to release become free (they may leave the surface;
+// the Hausdorff distance says how far). Returns how many.
+Index free_boundary(const HexMesh& mesh, const std::vector<Index>& inverted, BoundaryFit& b) {
+  Index freed = 0;
+  for (Index h : inverted)
+    for (int k = 0; k < 8; ++k) {
+      const Index v = mesh.H(h, k);
+      const VertexRole r = b.role[size_t(v)];
+      if (r == VertexRole::free) continue;
+      if (r == VertexRole::curve) b.dropped_curve[size_t(b.curve[size_t(v)])] = 1;
+      if (r == VertexRole::fixed && b.corner_of[size_t(v)] >= 0) --b.corners_captured;
+      b.corner_of[size_t(v)] = -1;
+      b.curve[size_t(v)] = -1;
+      b.role[size_t(v)] = VertexRole::free;
+      ++freed;
+    }
+  b.freed_vertices += freed;
+  return freed;
+}
+
+// The hexes whose min scaled Jacobian is at most `quality` (the measure the output is
+// judged by; 0: the inverted and degenerate ones).
+std::vector<Index> hexes_at_most(const HexMesh& mesh, double quality) {
   const std::vector<double> sj = min_scaled_jacobians(mesh);
   std::vector<Index> out;
   for (Index h = 0; h < mesh.hexes(); ++h)
-    if (!(sj[size_t(h)] >= quality)) out.push_back(h);
+    if (!(sj[size_t(h)] > quality)) out.push_back(h);
   return out;
 }
 
@@ -148,15 +171,23 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   clock.restart();
   const SurfaceProjector projector(bvh, features, fit.boundary, patches);
   fit.optimize = optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
-  for (int round = 0; round < kReleaseRounds; ++round) {
-    const std::vector<Index> poor = hexes_below(fit.mesh, kReleaseBelow);
-    if (poor.empty() || release_features(fit.mesh, poor, fit.boundary) == 0) break;
-    const OptimizeReport again =
+  const auto again = [&] {
+    const OptimizeReport r =
         optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
-    fit.optimize.vertex_updates += again.vertex_updates;
-    fit.optimize.still_inverted = again.still_inverted;
-    fit.optimize.inverted_after = again.inverted_after;
-    fit.optimize.converged = again.converged;
+    fit.optimize.vertex_updates += r.vertex_updates;
+    fit.optimize.still_inverted = r.still_inverted;
+    fit.optimize.inverted_after = r.inverted_after;
+    fit.optimize.converged = r.converged;
+  };
+  for (int round = 0; round < kReleaseRounds; ++round) {
+    const std::vector<Index> poor = hexes_at_most(fit.mesh, kReleaseBelow);
+    if (poor.empty() || release_features(fit.mesh, poor, fit.boundary) == 0) break;
+    again();
+  }
+  for (int round = 0; round < kFreeRounds; ++round) {
+    const std::vector<Index> inverted = hexes_at_most(fit.mesh, 0);
+    if (inverted.empty() || free_boundary(fit.mesh, inverted, fit.boundary) == 0) break;
+    again();
   }
   for (size_t c = 0; c < features.curves.size(); ++c)
     if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {

@@ -52,6 +52,7 @@ struct BoundaryFit {
   std::vector<char> captured;       ///< per curve: a chain was found
   std::vector<char> dropped_curve;  ///< per curve: released after all (body_fit.hpp)
   Index released_vertices = 0;      ///< curve and corner vertices released (body_fit.hpp)
+  Index freed_vertices = 0;         ///< boundary vertices set free, off the surface (body_fit.hpp)
   Index boundary_vertices = 0;
   Index corners = 0, corners_captured = 0;
   Index curves = 0, curves_captured = 0;

@@ -87,6 +87,7 @@ void HexFitStage::record(Summary& summary) const {
   summary.set("hexfit.feature_curves_captured", f.boundary.curves_captured);
   summary.set("hexfit.feature_length_missed", f.boundary.missed_length);
   summary.set("hexfit.feature_vertices_released", f.boundary.released_vertices);
+  summary.set("hexfit.boundary_vertices_freed", f.boundary.freed_vertices);
   summary.set("hexfit.metric_length_in_range", stats.fraction_in_range);
   summary.set("hexfit.metric_length_short", stats.fraction_short);
   summary.set("hexfit.metric_length_long", stats.fraction_long);
@@ -116,6 +117,10 @@ void HexFitStage::log() const {
                          percent(volume_error()) + "; " + std::to_string(b.curves_captured) +
                          " of " + std::to_string(b.curves) + " feature curves captured; " +
                          std::to_string(seconds) + " s");
+  if (b.freed_vertices > 0)
+    log_line("hexfit", "warning: " + std::to_string(b.freed_vertices) +
+                           " boundary vertices left the surface to untangle the hexes around "
+                           "them (hexfit.boundary_vertices_freed)");
 }
 
 }  // namespace octometric::pipeline

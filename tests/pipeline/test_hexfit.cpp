@@ -104,6 +104,36 @@ TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid")
   CHECK(summary.at("hexfit.hausdorff").get<double>() <= 0.03);
 }
 
+TEST_CASE("hexfit: two plates across a gap thinner than the cells: valid, a few vertices freed") {
+  // At the plates' corners beside the 0.02 gap three buffer hexes stay inverted with no
+  // feature vertex left to release; their boundary vertices are set free (the last
+  // resort) and the mesh untangles (measured: min 0.188, Hausdorff 1.6 %, 12 freed).
+  // No hex spans the gap.
+  set_log_quiet(true);
+  const auto plates = shapes::concatenate(shapes::box(Vec3::Zero(), Vec3(4, 4, 0.3), 4),
+                                          shapes::box(Vec3(0, 0, 0.32), Vec3(4, 4, 0.62), 4));
+  Summary summary;
+  const auto run = pipeline::run_pipeline(plates, "plates", Stage::hex, fit_options(0), summary);
+  REQUIRE(run.hexfit);
+  INFO(summary.json().at("hexfit").dump());
+  const auto& mesh = run.hexfit->fit.mesh;
+  const std::vector<double> sj = hexmesh::min_scaled_jacobians(mesh);
+  CHECK(*std::min_element(sj.begin(), sj.end()) >= 0.1);
+  CHECK(summary.at("hexfit.inverted").get<Index>() == 0);
+  CHECK(summary.at("hexfit.boundary_vertices_freed").get<Index>() > 0);
+  CHECK(summary.at("hexfit.hausdorff").get<double>() <= 0.025);
+  Index spanning = 0;
+  for (Index h = 0; h < mesh.hexes(); ++h) {
+    double lo = 1e300, hi = -1e300;
+    for (int k = 0; k < 8; ++k) {
+      lo = std::min(lo, mesh.V(mesh.H(h, k), 2));
+      hi = std::max(hi, mesh.V(mesh.H(h, k), 2));
+    }
+    spanning += lo < 0.3 - 1e-3 && hi > 0.32 + 1e-3;
+  }
+  CHECK(spanning == 0);
+}
+
 TEST_CASE("hexfit: a surface that is not closed is refused with the reason") {
   set_log_quiet(true);
   auto mesh = shapes::box(Vec3::Zero(), Vec3::Ones(), 4);
