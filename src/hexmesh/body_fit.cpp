@@ -14,7 +14,8 @@ namespace {
 
 constexpr int kReleaseRounds = 6;       // optimisations again after releasing features, at most
 constexpr double kReleaseBelow = 0.05;  // features released around hexes below this quality
-constexpr int kFreeRounds = 2;  // optimisations again after freeing boundary vertices, at most
+constexpr int kFreeRounds = 2;    // optimisations again after freeing boundary vertices, at most
+constexpr Index kFreeAtMost = 8;  // inverted hexes freeing is tried on (or 0.1 % of the hexes)
 
 Vec3 point(const HexMesh& mesh, Index v) {
   return mesh.V.row(v).transpose();
@@ -58,6 +59,12 @@ Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
   Mat3 W;
   for (int k = 0; k < 3; ++k) W.col(k) = Q.col(k) / std::sqrt(M.quadratic(Q.col(k)));
   return W;
+}
+
+// The most inverted hexes freeing is tried on: a local repair of a few places, not a way
+// to turn a mesh tangled all over (a wall thinner than its core) into one off the surface.
+Index local_repair_limit(const HexMesh& mesh) {
+  return std::max<Index>(kFreeAtMost, mesh.hexes() / 1000);
 }
 
 // Validity before the surface, the last resort: the boundary vertices of the hexes still
@@ -186,7 +193,9 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   }
   for (int round = 0; round < kFreeRounds; ++round) {
     const std::vector<Index> inverted = hexes_at_most(fit.mesh, 0);
-    if (inverted.empty() || free_boundary(fit.mesh, inverted, fit.boundary) == 0) break;
+    if (inverted.empty() || Index(inverted.size()) > local_repair_limit(fit.mesh) ||
+        free_boundary(fit.mesh, inverted, fit.boundary) == 0)
+      break;
     again();
   }
   for (size_t c = 0; c < features.curves.size(); ++c)
