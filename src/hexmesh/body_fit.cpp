@@ -15,6 +15,7 @@ namespace {
 constexpr int kReleaseRounds = 6;       // optimisations again after releasing features, at most
 constexpr double kReleaseBelow = 0.05;  // features released around hexes below this quality
 constexpr int kFreeRounds = 2;    // optimisations again after freeing boundary vertices, at most
+constexpr int kLocalRings = 3;    // rings of hexes optimised again around the poor ones
 constexpr Index kFreeAtMost = 8;  // inverted hexes freeing is tried on (or 0.1 % of the hexes)
 
 Vec3 point(const HexMesh& mesh, Index v) {
@@ -59,6 +60,35 @@ Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
   Mat3 W;
   for (int k = 0; k < 3; ++k) W.col(k) = Q.col(k) / std::sqrt(M.quadratic(Q.col(k)));
   return W;
+}
+
+// The roles for optimising again around the hexes `poor` only: every vertex farther than
+// kLocalRings rings of hexes from their corners is held fixed. The rest of the mesh has
+// converged already, and a whole-mesh optimisation per round made a gear's rounds take
+// minutes.
+std::vector<VertexRole> local_roles(const HexMesh& mesh, const std::vector<VertexRole>& role,
+                                    const std::vector<Index>& poor) {
+  const VertexHexes around = vertex_hexes(mesh);
+  std::vector<char> near(size_t(mesh.vertices()), 0);
+  std::vector<Index> front;
+  for (Index h : poor)
+    for (int k = 0; k < 8; ++k) front.push_back(mesh.H(h, k));
+  for (Index v : front) near[size_t(v)] = 1;
+  for (int ring = 0; ring < kLocalRings; ++ring) {
+    std::vector<Index> next;
+    for (Index v : front)
+      for (Index h : around.around(v))
+        for (int k = 0; k < 8; ++k)
+          if (const Index w = mesh.H(h, k); !near[size_t(w)]) {
+            near[size_t(w)] = 1;
+            next.push_back(w);
+          }
+    front = std::move(next);
+  }
+  std::vector<VertexRole> out = role;
+  for (size_t v = 0; v < out.size(); ++v)
+    if (!near[v]) out[v] = VertexRole::fixed;
+  return out;
 }
 
 // The most inverted hexes freeing is tried on: a local repair of a few places, not a way
@@ -178,9 +208,10 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   clock.restart();
   const SurfaceProjector projector(bvh, features, fit.boundary, patches);
   fit.optimize = optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
-  const auto again = [&] {
+  const auto again = [&](const std::vector<Index>& poor) {
     const OptimizeReport r =
-        optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
+        optimize_hexes(fit.mesh, local_roles(fit.mesh, fit.boundary.role, poor), &projector,
+                       targets, options.optimize);
     fit.optimize.vertex_updates += r.vertex_updates;
     fit.optimize.still_inverted = r.still_inverted;
     fit.optimize.inverted_after = r.inverted_after;
@@ -189,14 +220,14 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   for (int round = 0; round < kReleaseRounds; ++round) {
     const std::vector<Index> poor = hexes_at_most(fit.mesh, kReleaseBelow);
     if (poor.empty() || release_features(fit.mesh, poor, fit.boundary) == 0) break;
-    again();
+    again(poor);
   }
   for (int round = 0; round < kFreeRounds; ++round) {
     const std::vector<Index> inverted = hexes_at_most(fit.mesh, 0);
     if (inverted.empty() || Index(inverted.size()) > local_repair_limit(fit.mesh) ||
         free_boundary(fit.mesh, inverted, fit.boundary) == 0)
       break;
-    again();
+    again(inverted);
   }
   for (size_t c = 0; c < features.curves.size(); ++c)
     if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {

@@ -17,9 +17,9 @@
 //     or nearly flat (min scaled Jacobian < 0.05), the curve and corner vertices of
 //     those hexes and of the hexes sharing a vertex with them become plain surface
 //     vertices (their curves no longer count as captured) and the optimisation runs
-//     again, 6 times at most; hexes still inverted after that, when they are few (at
-//     most 8 or 0.1 % of the hexes), have their boundary vertices set free (off the
-//     surface, the last resort), twice at most.
+//     again around them (3 rings of hexes; the rest held), 6 times at most; hexes still inverted
+//     after that, when they are few (at most 8 or 0.1 % of the hexes), have their boundary vertices
+//     set free (off the surface, the last resort), twice at most.
 #include <cstdint>
 #include <vector>
 
