@@ -118,6 +118,26 @@ Index free_boundary(const HexMesh& mesh, const std::vector<Index>& inverted, Bou
   return freed;
 }
 
+// Whether a vertex freed in a round (free now, not before) moved farther from where it was
+// than twice its mean distance to the other corners of its hexes (the local size).
+bool freed_too_far(const HexMesh& mesh, const Points& before, const std::vector<VertexRole>& was,
+                   const std::vector<VertexRole>& is) {
+  const VertexHexes around = vertex_hexes(mesh);
+  for (Index v = 0; v < mesh.vertices(); ++v) {
+    if (is[size_t(v)] != VertexRole::free || was[size_t(v)] == VertexRole::free) continue;
+    double sum = 0;
+    int count = 0;
+    for (Index h : around.around(v))
+      for (int k = 0; k < 8; ++k)
+        if (const Index w = mesh.H(h, k); w != v) {
+          sum += (before.row(w) - before.row(v)).norm();
+          ++count;
+        }
+    if ((mesh.V.row(v) - before.row(v)).norm() > 2 * sum / std::max(1, count)) return true;
+  }
+  return false;
+}
+
 // The hexes whose min scaled Jacobian is at most `quality` (the measure the output is
 // judged by; 0: the inverted and degenerate ones).
 std::vector<Index> hexes_at_most(const HexMesh& mesh, double quality) {
@@ -224,10 +244,17 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   }
   for (int round = 0; round < kFreeRounds; ++round) {
     const std::vector<Index> inverted = hexes_at_most(fit.mesh, 0);
-    if (inverted.empty() || Index(inverted.size()) > local_repair_limit(fit.mesh) ||
-        free_boundary(fit.mesh, inverted, fit.boundary) == 0)
-      break;
+    if (inverted.empty() || Index(inverted.size()) > local_repair_limit(fit.mesh)) break;
+    const Points kept = fit.mesh.V;
+    const BoundaryFit kept_boundary = fit.boundary;
+    if (free_boundary(fit.mesh, inverted, fit.boundary) == 0) break;
     again(inverted);
+    if (hexes_at_most(fit.mesh, 0).size() < inverted.size() &&
+        !freed_too_far(fit.mesh, kept, kept_boundary.role, fit.boundary.role))
+      continue;
+    fit.mesh.V = kept;  // no better, or a vertex wandered off: the round is undone
+    fit.boundary = kept_boundary;
+    break;
   }
   for (size_t c = 0; c < features.curves.size(); ++c)
     if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {
