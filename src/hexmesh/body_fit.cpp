@@ -66,9 +66,9 @@ Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
 // kLocalRings rings of hexes from their corners is held fixed. The rest of the mesh has
 // converged already, and a whole-mesh optimisation per round made a gear's rounds take
 // minutes.
-std::vector<VertexRole> local_roles(const HexMesh& mesh, const std::vector<VertexRole>& role,
+std::vector<VertexRole> local_roles(const HexMesh& mesh, const VertexHexes& around,
+                                    const std::vector<VertexRole>& role,
                                     const std::vector<Index>& poor) {
-  const VertexHexes around = vertex_hexes(mesh);
   std::vector<char> near(size_t(mesh.vertices()), 0);
   std::vector<Index> front;
   for (Index h : poor)
@@ -97,6 +97,16 @@ Index local_repair_limit(const HexMesh& mesh) {
   return std::max<Index>(kFreeAtMost, mesh.hexes() / 1000);
 }
 
+// Vertex v stops keeping to its feature: its curve, if any, counts as dropped, its corner
+// as no longer captured, and it takes the role `to` (surface or free).
+void drop_feature(BoundaryFit& b, Index v, VertexRole to) {
+  if (b.role[size_t(v)] == VertexRole::curve) b.dropped_curve[size_t(b.curve[size_t(v)])] = 1;
+  if (b.corner_of[size_t(v)] >= 0) --b.corners_captured;
+  b.corner_of[size_t(v)] = -1;
+  b.curve[size_t(v)] = -1;
+  b.role[size_t(v)] = to;
+}
+
 // Validity before the surface, the last resort: the boundary vertices of the hexes still
 // inverted once no feature is left to release become free (they may leave the surface;
 // the Hausdorff distance says how far). Returns how many.
@@ -105,13 +115,8 @@ Index free_boundary(const HexMesh& mesh, const std::vector<Index>& inverted, Bou
   for (Index h : inverted)
     for (int k = 0; k < 8; ++k) {
       const Index v = mesh.H(h, k);
-      const VertexRole r = b.role[size_t(v)];
-      if (r == VertexRole::free) continue;
-      if (r == VertexRole::curve) b.dropped_curve[size_t(b.curve[size_t(v)])] = 1;
-      if (r == VertexRole::fixed && b.corner_of[size_t(v)] >= 0) --b.corners_captured;
-      b.corner_of[size_t(v)] = -1;
-      b.curve[size_t(v)] = -1;
-      b.role[size_t(v)] = VertexRole::free;
+      if (b.role[size_t(v)] == VertexRole::free) continue;
+      drop_feature(b, v, VertexRole::free);
       ++freed;
     }
   b.freed_vertices += freed;
@@ -120,9 +125,8 @@ Index free_boundary(const HexMesh& mesh, const std::vector<Index>& inverted, Bou
 
 // Whether a vertex freed in a round (free now, not before) moved farther from where it was
 // than twice its mean distance to the other corners of its hexes (the local size).
-bool freed_too_far(const HexMesh& mesh, const Points& before, const std::vector<VertexRole>& was,
-                   const std::vector<VertexRole>& is) {
-  const VertexHexes around = vertex_hexes(mesh);
+bool freed_too_far(const HexMesh& mesh, const VertexHexes& around, const Points& before,
+                   const std::vector<VertexRole>& was, const std::vector<VertexRole>& is) {
   for (Index v = 0; v < mesh.vertices(); ++v) {
     if (is[size_t(v)] != VertexRole::free || was[size_t(v)] == VertexRole::free) continue;
     double sum = 0;
@@ -152,8 +156,8 @@ std::vector<Index> hexes_at_most(const HexMesh& mesh, double quality) {
 // left inverted or nearly flat (`poor`) and of the hexes sharing a vertex with them (a fold
 // at a feature is often held by the feature's next vertex, one hex away) become surface
 // vertices, their curves no longer captured. Returns how many.
-Index release_features(const HexMesh& mesh, const std::vector<Index>& poor, BoundaryFit& b) {
-  const VertexHexes around = vertex_hexes(mesh);
+Index release_features(const HexMesh& mesh, const VertexHexes& around,
+                       const std::vector<Index>& poor, BoundaryFit& b) {
   std::vector<char> near(size_t(mesh.vertices()), 0);
   for (Index h : poor)
     for (int k = 0; k < 8; ++k)
@@ -163,15 +167,49 @@ Index release_features(const HexMesh& mesh, const std::vector<Index>& poor, Boun
   for (Index v = 0; v < mesh.vertices(); ++v) {
     const VertexRole r = b.role[size_t(v)];
     if (!near[size_t(v)] || (r != VertexRole::curve && r != VertexRole::fixed)) continue;
-    if (r == VertexRole::curve) b.dropped_curve[size_t(b.curve[size_t(v)])] = 1;
-    if (r == VertexRole::fixed && b.corner_of[size_t(v)] >= 0) --b.corners_captured;
-    if (r == VertexRole::fixed) b.corner_of[size_t(v)] = -1;
-    b.role[size_t(v)] = VertexRole::surface;
-    b.curve[size_t(v)] = -1;
+    drop_feature(b, v, VertexRole::surface);
     ++released;
   }
   b.released_vertices += released;
   return released;
+}
+
+// Validity before features, then before the surface (body_fit.hpp, step 4): rounds of
+// releasing features around the poor hexes, then of freeing the boundary vertices of the
+// few still inverted, each followed by `optimize(around, poor)` near them; a free round
+// that leaves no fewer inverted or lets a vertex wander off is undone.
+template <typename Optimize>
+void validity_rounds(BodyFit& fit, Optimize&& optimize) {
+  const VertexHexes around = vertex_hexes(fit.mesh);
+  const auto again = [&](const std::vector<Index>& poor) {
+    const OptimizeReport r = optimize(around, poor);
+    fit.optimize.vertex_updates += r.vertex_updates;
+    fit.optimize.still_inverted = r.still_inverted;
+    fit.optimize.inverted_after = r.inverted_after;
+    fit.optimize.converged = r.converged;
+  };
+  for (int round = 0; round < kReleaseRounds; ++round) {
+    const std::vector<Index> poor = hexes_at_most(fit.mesh, kReleaseBelow);
+    if (poor.empty() || release_features(fit.mesh, around, poor, fit.boundary) == 0) break;
+    again(poor);
+  }
+  std::vector<Index> inverted = hexes_at_most(fit.mesh, 0);
+  for (int round = 0; round < kFreeRounds; ++round) {
+    if (inverted.empty() || Index(inverted.size()) > local_repair_limit(fit.mesh)) break;
+    const Points kept = fit.mesh.V;
+    const BoundaryFit kept_boundary = fit.boundary;
+    if (free_boundary(fit.mesh, inverted, fit.boundary) == 0) break;
+    again(inverted);
+    std::vector<Index> after = hexes_at_most(fit.mesh, 0);
+    if (after.size() < inverted.size() &&
+        !freed_too_far(fit.mesh, around, kept, kept_boundary.role, fit.boundary.role)) {
+      inverted = std::move(after);
+      continue;
+    }
+    fit.mesh.V = kept;  // no better, or a vertex wandered off: the round is undone
+    fit.boundary = kept_boundary;
+    break;
+  }
 }
 
 }  // namespace
@@ -228,34 +266,10 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   clock.restart();
   const SurfaceProjector projector(bvh, features, fit.boundary, patches);
   fit.optimize = optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
-  const auto again = [&](const std::vector<Index>& poor) {
-    const OptimizeReport r =
-        optimize_hexes(fit.mesh, local_roles(fit.mesh, fit.boundary.role, poor), &projector,
-                       targets, options.optimize);
-    fit.optimize.vertex_updates += r.vertex_updates;
-    fit.optimize.still_inverted = r.still_inverted;
-    fit.optimize.inverted_after = r.inverted_after;
-    fit.optimize.converged = r.converged;
-  };
-  for (int round = 0; round < kReleaseRounds; ++round) {
-    const std::vector<Index> poor = hexes_at_most(fit.mesh, kReleaseBelow);
-    if (poor.empty() || release_features(fit.mesh, poor, fit.boundary) == 0) break;
-    again(poor);
-  }
-  for (int round = 0; round < kFreeRounds; ++round) {
-    const std::vector<Index> inverted = hexes_at_most(fit.mesh, 0);
-    if (inverted.empty() || Index(inverted.size()) > local_repair_limit(fit.mesh)) break;
-    const Points kept = fit.mesh.V;
-    const BoundaryFit kept_boundary = fit.boundary;
-    if (free_boundary(fit.mesh, inverted, fit.boundary) == 0) break;
-    again(inverted);
-    if (hexes_at_most(fit.mesh, 0).size() < inverted.size() &&
-        !freed_too_far(fit.mesh, kept, kept_boundary.role, fit.boundary.role))
-      continue;
-    fit.mesh.V = kept;  // no better, or a vertex wandered off: the round is undone
-    fit.boundary = kept_boundary;
-    break;
-  }
+  validity_rounds(fit, [&](const VertexHexes& around, const std::vector<Index>& poor) {
+    return optimize_hexes(fit.mesh, local_roles(fit.mesh, around, fit.boundary.role, poor),
+                          &projector, targets, options.optimize);
+  });
   for (size_t c = 0; c < features.curves.size(); ++c)
     if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {
       --fit.boundary.curves_captured;
