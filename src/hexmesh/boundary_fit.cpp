@@ -1,6 +1,7 @@
 #include "hexmesh/boundary_fit.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <queue>
 #include <utility>
@@ -340,14 +341,49 @@ BoundaryFit fit_boundary(HexMesh& mesh, const spatial::TriangleBVH& bvh, const F
   return fit;
 }
 
+// Whether q (in the plane of the triangle a b c with normal n) is farther than `margin`
+// inside all three of its edges: the surface is that plane around q, where on an edge or
+// a corner of the triangles it is not (a crease).
+bool inside_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n,
+                     double margin) {
+  const Vec3 unit = n.normalized();
+  const std::array<Vec3, 3> corner = {a, b, c};
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 e = corner[size_t((i + 1) % 3)] - corner[size_t(i)];
+    const Vec3 inward = unit.cross(e).normalized();
+    if (!((q - corner[size_t(i)]).dot(inward) > margin)) return false;
+  }
+  return true;
+}
+
+// The closest point of a surface vertex's patch (or of the whole surface) facing its way.
+spatial::MeshPoint SurfaceProjector::surface_point(Index vertex, const Vec3& p) const {
+  const Index patch = fit_.patch[size_t(vertex)];
+  return facing_closest(patch >= 0 ? *patches_->bvh[size_t(patch)] : bvh_, p,
+                        fit_.normal[size_t(vertex)], fit_.reach);
+}
+
+Mat3 SurfaceProjector::tangents(Index vertex, const Vec3& p, int dims, double step) const {
+  if (fit_.role[size_t(vertex)] != VertexRole::surface || dims != 2)
+    return VertexProjector::tangents(vertex, p, dims, step);
+  const Index patch = fit_.patch[size_t(vertex)];
+  const spatial::MeshPoint q = surface_point(vertex, p);
+  if (q.triangle < 0) return VertexProjector::tangents(vertex, p, dims, step);
+  const surface::TriangleMesh& m = (patch >= 0 ? *patches_->bvh[size_t(patch)] : bvh_).mesh();
+  const Vec3 a = m.corner(q.triangle, 0), b = m.corner(q.triangle, 1), c = m.corner(q.triangle, 2);
+  const Vec3 n = (b - a).cross(c - a);
+  if (!(n.norm() > 0) || !inside_triangle(q.point, a, b, c, n, step))
+    return VertexProjector::tangents(vertex, p, dims, step);
+  Mat3 u = Mat3::Zero();
+  u.col(0) = n.unitOrthogonal();
+  u.col(1) = n.normalized().cross(u.col(0));
+  return u;
+}
+
 Vec3 SurfaceProjector::project(Index vertex, const Vec3& p) const {
   switch (fit_.role[size_t(vertex)]) {
-    case VertexRole::surface: {
-      const Index patch = fit_.patch[size_t(vertex)];
-      return facing_closest(patch >= 0 ? *patches_->bvh[size_t(patch)] : bvh_, p,
-                            fit_.normal[size_t(vertex)], fit_.reach)
-          .point;
-    }
+    case VertexRole::surface:
+      return surface_point(vertex, p).point;
     case VertexRole::curve:
       return features_.curves[size_t(fit_.curve[size_t(vertex)])].closest_point(p);
     default:

@@ -73,8 +73,12 @@ class SurfaceProjector final : public VertexProjector {
                    const BoundaryFit& fit, const PatchSurfaces* patches)
       : bvh_(bvh), features_(features), fit_(fit), patches_(patches) {}
   Vec3 project(Index vertex, const Vec3& p) const override;
+  /// For a surface vertex, the plane of the triangle its projection lands on (one
+  /// projection); for a curve vertex, VertexProjector's differences.
+  Mat3 tangents(Index vertex, const Vec3& p, int dims, double step) const override;
 
  private:
+  spatial::MeshPoint surface_point(Index vertex, const Vec3& p) const;
   const spatial::TriangleBVH& bvh_;
   const FeatureSet& features_;
   const BoundaryFit& fit_;

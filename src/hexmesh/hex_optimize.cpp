@@ -102,21 +102,32 @@ std::array<int, 5> samples_moved_by(int k) {
 }
 
 // E_v(p) = Σ over the hexes around v of μ(W_h⁻¹ A_s) at the samples v moves, v at p; +∞
-// outside the energy's domain. With `gradient`, also ∂E_v/∂p = Σ W_h⁻ᵀ (∂μ/∂T) b_{s,k}.
-double local_energy(const Problem& pb, Index v, const Vec3& p, Vec3* gradient) {
+// outside the energy's domain. With `gradient` (and `hessian`), also ∂E_v/∂p (and
+// ∂²E_v/∂p²), exactly (tmop_corner_energy).
+double local_energy(const Problem& pb, Index v, const Vec3& p, Vec3* gradient,
+                    Mat3* hessian = nullptr) {
   double e = 0;
   if (gradient) gradient->setZero();
+  if (hessian) hessian->setZero();
   for (const Index h : pb.around.around(v)) {
     const int k = local_corner(pb.mesh, h, v);
     const HexPoints x = hex_points(pb.mesh, h, k, p);
     const Mat3& w_inv = pb.target_inverse[size_t(h)];
+    const double delta = pb.delta[size_t(h)];
     for (const int s : samples_moved_by(k)) {
-      Mat3 d_t;
-      const double mu = tmop_energy(w_inv * sample_jacobian(x, s), pb.delta[size_t(h)],
-                                    pb.options.size_weight, gradient ? &d_t : nullptr);
-      if (!std::isfinite(mu)) return kInf;
-      e += mu;
-      if (gradient) *gradient += w_inv.transpose() * d_t * sample_coefficient(s, k);
+      const Mat3 t = w_inv * sample_jacobian(x, s);
+      if (!gradient) {
+        const double mu = tmop_energy(t, delta, pb.options.size_weight, nullptr);
+        if (!std::isfinite(mu)) return kInf;
+        e += mu;
+        continue;
+      }
+      const CornerEnergy c =
+          tmop_corner_energy(t, w_inv, sample_coefficient(s, k), delta, pb.options.size_weight);
+      if (!std::isfinite(c.value)) return kInf;
+      e += c.value;
+      *gradient += c.gradient;
+      if (hessian) *hessian += c.hessian;
     }
   }
   return e;
@@ -153,37 +164,12 @@ double mean_edge_length(const Problem& pb, Index v, const Vec3& p) {
   return count > 0 ? sum / count : 0.0;
 }
 
-// Orthonormal directions v may move in at p: R³ when free; for a surface (2) or a curve
-// (1) the leading eigenvectors of the symmetrised central-difference Jacobian of the
-// projector, which approximates the orthogonal projector onto the tangent.
+// Orthonormal directions v may move in at p: R³ when free, else its projector's tangents.
 Basis tangent_basis(const Problem& pb, Index v, const Vec3& p, double step) {
   const VertexRole role = pb.role[size_t(v)];
   if (role == VertexRole::free) return {Mat3::Identity(), 3};
-  Mat3 jac;
-  for (int j = 0; j < 3; ++j) {
-    const Vec3 e = step * Vec3::Unit(j);
-    jac.col(j) = (pb.projector->project(v, p + e) - pb.projector->project(v, p - e)) / (2 * step);
-  }
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 * (jac + jac.transpose()));
   const int dims = role == VertexRole::surface ? 2 : 1;
-  Basis b{Mat3::Zero(), dims};
-  for (int j = 0; j < dims; ++j) b.u.col(j) = eig.eigenvectors().col(2 - j);
-  return b;
-}
-
-// ∂²E_v/∂p² by central differences of the analytic gradient, symmetrised; false where a
-// probe leaves the energy's domain (next to the barrier).
-bool energy_hessian(const Problem& pb, Index v, const Vec3& p, double step, Mat3& hessian) {
-  for (int j = 0; j < 3; ++j) {
-    Vec3 g_plus, g_minus;
-    const Vec3 e = step * Vec3::Unit(j);
-    if (!std::isfinite(local_energy(pb, v, p + e, &g_plus)) ||
-        !std::isfinite(local_energy(pb, v, p - e, &g_minus)))
-      return false;
-    hessian.col(j) = (g_plus - g_minus) / (2 * step);
-  }
-  hessian = 0.5 * (hessian + hessian.transpose()).eval();
-  return hessian.allFinite();
+  return {pb.projector->tangents(v, p, dims, step), dims};
 }
 
 // The step in the span of U: Newton, −U (UᵀHU)⁻¹ Uᵀg, when UᵀHU is positive definite
@@ -220,13 +206,12 @@ bool lower_energy(Problem& pb, Index v) {
   const Vec3 p = pb.mesh.V.row(v);
   const double length = mean_edge_length(pb, v, p);
   Vec3 g;
-  const double e0 = local_energy(pb, v, p, &g);
+  Mat3 hessian;
+  const double e0 = local_energy(pb, v, p, &g, &hessian);
   if (!(length > 0 && std::isfinite(e0) && g.allFinite())) return false;
   const Basis u = tangent_basis(pb, v, p, 1e-4 * length);
   if (!((u.u.transpose() * g).norm() * length > 1e-13 * std::max(1.0, e0))) return false;
-  Mat3 hessian;
-  const bool has_hessian = energy_hessian(pb, v, p, 1e-5 * length, hessian);
-  const Vec3 d = step_direction(u, g, has_hessian ? &hessian : nullptr, length);
+  const Vec3 d = step_direction(u, g, hessian.allFinite() ? &hessian : nullptr, length);
   double t = 1;
   for (int i = 0; i <= pb.options.line_search_halvings; ++i, t *= 0.5) {
     const Vec3 q = constrained(pb, v, p + t * d);
@@ -524,6 +509,18 @@ std::array<double, 2> quality_summary(const HexMesh& mesh) {
 }
 
 }  // namespace
+
+Mat3 VertexProjector::tangents(Index vertex, const Vec3& p, int dims, double step) const {
+  Mat3 jac;
+  for (int j = 0; j < 3; ++j) {
+    const Vec3 e = step * Vec3::Unit(j);
+    jac.col(j) = (project(vertex, p + e) - project(vertex, p - e)) / (2 * step);
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 * (jac + jac.transpose()));
+  Mat3 u = Mat3::Zero();
+  for (int j = 0; j < dims; ++j) u.col(j) = eig.eigenvectors().col(2 - j);
+  return u;
+}
 
 void OptimizeOptions::validate() const {
   if (max_iterations < 1) bad("max-iterations", max_iterations, ">= 1");

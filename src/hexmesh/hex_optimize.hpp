@@ -64,6 +64,11 @@ class VertexProjector {
   virtual ~VertexProjector() = default;
   /// The point of vertex's surface (or curve) nearest to p.
   virtual Vec3 project(Index vertex, const Vec3& p) const = 0;
+  /// Orthonormal directions of vertex's surface (dims = 2) or curve (1) near p, in the
+  /// leading columns (the others zero). This default takes the leading eigenvectors of the
+  /// symmetrised central-difference Jacobian of project() with probes ± step (which
+  /// approximates the orthogonal projector onto the tangent): 6 projections.
+  virtual Mat3 tangents(Index vertex, const Vec3& p, int dims, double step) const;
 };
 
 struct OptimizeOptions {

@@ -145,6 +145,36 @@ TEST_CASE("hex_optimize: the TMOP energy is 0 at rotations and its gradient is e
   CHECK(regularised_det(0, 0.1).value == Approx(0.1));
 }
 
+TEST_CASE("hex_optimize: a corner's energy, gradient and Hessian are exact", "[hex_optimize]") {
+  Mat3 w_inv, c;
+  w_inv << 1.3, 0.1, 0.0, -0.2, 0.9, 0.1, 0.05, 0.0, 1.6;
+  c << 1.1, 0.2, -0.1, 0.05, 0.8, 0.3, -0.2, 0.1, 0.6;
+  const Vec3 b(-1, 0.5, 0.25);
+  // T(x) = W⁻¹ x bᵀ + C, x the moving corner.
+  const auto t_of = [&](const Vec3& x) { return Mat3(w_inv * x * b.transpose() + c); };
+  const Vec3 x0(0.1, -0.05, 0.2);
+  for (const double delta : {0.0, 0.05, 0.5}) {
+    const CornerEnergy e = tmop_corner_energy(t_of(x0), w_inv, b, delta, 0.7);
+    REQUIRE(std::isfinite(e.value));
+    CHECK(e.value == Approx(tmop_energy(t_of(x0), delta, 0.7, nullptr)).epsilon(1e-14));
+    const double h = 1e-5;
+    for (int j = 0; j < 3; ++j) {
+      const Vec3 step = h * Vec3::Unit(j);
+      const CornerEnergy up = tmop_corner_energy(t_of(x0 + step), w_inv, b, delta, 0.7);
+      const CornerEnergy down = tmop_corner_energy(t_of(x0 - step), w_inv, b, delta, 0.7);
+      CHECK(e.gradient[j] == Approx((up.value - down.value) / (2 * h)).margin(1e-7));
+      for (int i = 0; i < 3; ++i)
+        CHECK(e.hessian(i, j) ==
+              Approx((up.gradient[i] - down.gradient[i]) / (2 * h)).margin(1e-6));
+    }
+    CHECK((e.hessian - e.hessian.transpose()).norm() < 1e-12);
+  }
+  // Outside the domain (δ = 0, det T ≤ 0): +∞.
+  Mat3 mirror = Mat3::Identity();
+  mirror(2, 2) = -1;
+  CHECK(std::isinf(tmop_corner_energy(mirror, Mat3::Identity(), b, 0, 0.7).value));
+}
+
 TEST_CASE("hex_optimize: a perturbed grid of unit cubes comes back close to the grid",
           "[hex_optimize]") {
   HexMesh m = overlay_grid(cube(0, 5), 5);
