@@ -94,22 +94,8 @@ spatial::MeshPoint facing_closest(const spatial::TriangleBVH& tree, const Vec3& 
                c = m.corner(plain.triangle, 2);
     if ((b - a).cross(c - a).dot(n) > 0) return plain;  // facing already: the common case
   }
-  Box3 box;
-  box.extend(p - Vec3::Constant(reach));
-  box.extend(p + Vec3::Constant(reach));
-  spatial::MeshPoint best;
-  best.distance = std::numeric_limits<double>::infinity();
-  for (Index f : tree.triangles_with_bounds_overlapping(box)) {
-    const Vec3 a = m.corner(f, 0), b = m.corner(f, 1), c = m.corner(f, 2);
-    if (!((b - a).cross(c - a).dot(n) > 0)) continue;
-    const spatial::ClosestPoint q = spatial::closest_point_on_triangle(p, a, b, c);
-    if (q.squared_distance < best.distance) {
-      best.distance = q.squared_distance;
-      best.point = q.point;
-      best.triangle = f;
-    }
-  }
-  return best.triangle >= 0 ? best : plain;
+  const spatial::MeshPoint facing = tree.closest_point_facing(p, n, reach);
+  return facing.triangle >= 0 ? facing : plain;
 }
 
 // Each boundary vertex's outward normal: the sum of its quads' area vectors, normalised.

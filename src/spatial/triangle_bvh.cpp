@@ -270,7 +270,10 @@ std::vector<Index> TriangleBVH::triangles_with_bounds_overlapping(const Box3& bo
 // farther than the best distance by more than `slack`, which bounds how much the computed
 // distance to a triangle can fall below the computed distance to its (exact) bounding box
 // through rounding (the closest point is a rounded convex combination of vertices).
-MeshPoint TriangleBVH::closest_point(const Vec3& p) const {
+// The closest point of p among the triangles f with accept(f), within sqrt(limit_d2);
+// triangle -1 when there is none.
+template <typename Accept>
+MeshPoint TriangleBVH::closest_point_if(const Vec3& p, Accept accept, double limit_d2) const {
   MeshPoint best;
   best.distance = std::numeric_limits<double>::infinity();
   if (nodes_.empty()) return best;
@@ -278,7 +281,7 @@ MeshPoint TriangleBVH::closest_point(const Vec3& p) const {
   const double magnitude = std::max(
       {p.cwiseAbs().maxCoeff(), root.min.cwiseAbs().maxCoeff(), root.max.cwiseAbs().maxCoeff()});
   const double slack = 64.0 * std::numeric_limits<double>::epsilon() * magnitude;
-  double best_d2 = std::numeric_limits<double>::infinity();
+  double best_d2 = limit_d2;
   double prune_d2 = best_d2;
 
   struct Entry {
@@ -295,6 +298,7 @@ MeshPoint TriangleBVH::closest_point(const Vec3& p) const {
     if (n.count > 0) {
       for (Index k = n.first; k < n.first + n.count; ++k) {
         const Index f = order_[k];
+        if (!accept(f)) continue;
         const ClosestPoint cp = closest_point_on_triangle(p, mesh_->corner(f, 0),
                                                           mesh_->corner(f, 1), mesh_->corner(f, 2));
         if (cp.squared_distance < best_d2 || (cp.squared_distance == best_d2 &&
@@ -317,8 +321,21 @@ MeshPoint TriangleBVH::closest_point(const Vec3& p) const {
       if (near.d2 <= prune_d2) stack[top++] = near;
     }
   }
-  best.distance = std::sqrt(best_d2);
+  best.distance = best.triangle >= 0 ? std::sqrt(best_d2) : std::numeric_limits<double>::infinity();
   return best;
+}
+
+MeshPoint TriangleBVH::closest_point(const Vec3& p) const {
+  return closest_point_if(
+      p, [](Index) { return true; }, std::numeric_limits<double>::infinity());
+}
+
+MeshPoint TriangleBVH::closest_point_facing(const Vec3& p, const Vec3& n, double reach) const {
+  const auto facing = [&](Index f) {
+    const Vec3 a = mesh_->corner(f, 0), b = mesh_->corner(f, 1), c = mesh_->corner(f, 2);
+    return (b - a).cross(c - a).dot(n) > 0;
+  };
+  return closest_point_if(p, facing, reach * reach);
 }
 
 // Barill et al. 2018: a node seen from farther than β times its radius contributes its

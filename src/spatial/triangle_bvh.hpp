@@ -57,6 +57,9 @@ class TriangleBVH {
   std::vector<Index> triangles_with_bounds_overlapping(const Box3& box) const;
 
   MeshPoint closest_point(const Vec3& p) const;
+  /// The closest point of p among the triangles whose area normal has a positive dot
+  /// product with n, within distance `reach` of p; triangle −1 (distance +∞) when none.
+  MeshPoint closest_point_facing(const Vec3& p, const Vec3& n, double reach) const;
 
   /// Generalized winding number at p (1 inside a closed outward surface, 0 outside).
   /// `accuracy` is Barill's β: clusters farther than β times their radius are expanded.
@@ -82,6 +85,8 @@ class TriangleBVH {
   std::span<const Index> leaf_order() const { return order_; }
 
  private:
+  template <typename Accept>
+  MeshPoint closest_point_if(const Vec3& p, Accept accept, double limit_d2) const;
   // Orders 1 and 2 of the far-field expansion (Barill et al. 2018), moments about
   // Node::centre, parallel to nodes_; order 0 is Node::area_normal. Kept apart from Node
   // so the box queries walk compact nodes.

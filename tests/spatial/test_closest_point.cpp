@@ -293,6 +293,45 @@ TEST_CASE("TriangleBVH::closest_point equals brute force, smallest point then lo
   }
 }
 
+TEST_CASE("TriangleBVH::closest_point_facing equals brute force over the facing triangles") {
+  Random rng(32);
+  const auto torus = shapes::torus(3, 1, 48, 24);
+  const auto slab = shapes::box(Vec3(-1, -1, 0), Vec3(1, 1, 0.05), 3);  // a thin wall
+  for (const auto* m : {&torus, &slab}) {
+    const spatial::TriangleBVH bvh(*m);
+    const double reach = 0.5;
+    int found = 0, none = 0, other_side = 0;
+    for (const Vec3& p : queries(rng, *m, 1500)) {
+      const Vec3 n = rng.direction();
+      Index best = -1;
+      double best_d2 = reach * reach;
+      for (Index f = 0; f < m->num_triangles(); ++f) {
+        const Vec3 a = m->corner(f, 0), b = m->corner(f, 1), c = m->corner(f, 2);
+        if (!((b - a).cross(c - a).dot(n) > 0)) continue;
+        const double d2 = closest_point_on_triangle(p, a, b, c).squared_distance;
+        if (d2 < best_d2) best_d2 = d2, best = f;
+      }
+      const spatial::MeshPoint got = bvh.closest_point_facing(p, n, reach);
+      if (best < 0) {
+        REQUIRE(got.triangle == -1);
+        REQUIRE(std::isinf(got.distance));
+        ++none;
+        continue;
+      }
+      REQUIRE(got.triangle >= 0);
+      REQUIRE(got.distance * got.distance == Approx(best_d2).epsilon(1e-12).margin(1e-300));
+      const Vec3 a = m->corner(got.triangle, 0), b = m->corner(got.triangle, 1),
+                 c = m->corner(got.triangle, 2);
+      REQUIRE((b - a).cross(c - a).dot(n) > 0);
+      ++found;
+      other_side += got.triangle != bvh.closest_point(p).triangle;
+    }
+    CHECK(found > 100);
+    CHECK(none > 0);
+    CHECK(other_side > 100);  // the filter changed the answer
+  }
+}
+
 TEST_CASE("TriangleBVH::closest_point on an empty mesh") {
   const surface::TriangleMesh empty;
   const spatial::TriangleBVH bvh(empty);
