@@ -1,6 +1,7 @@
 #include "hexmesh/fit_measures.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -101,21 +102,54 @@ Directed quad_samples(const Points& V, const Quads& quads, Index q, const spatia
   return e;
 }
 
-/// Triangle f sampled at x = ((n−i−j)a + i b + j c)/n, i + j ≤ n = s − 1, weighted by its
-/// area |(b − a) × (c − a)|/2.
+/// Triangle f sampled at x = ((n−i−j)a + i b + j c)/n, i + j ≤ n, weighted by its area
+/// |(b − a) × (c − a)|/2; the corners' distances from `corner_distance` (per vertex of m).
 Directed triangle_samples(const surface::TriangleMesh& m, Index f, const spatial::TriangleBVH& bvh,
-                          int s) {
+                          int n, const std::vector<double>& corner_distance) {
   const Vec3 a = m.corner(f, 0), b = m.corner(f, 1), c = m.corner(f, 2);
-  const int n = s - 1;
   Directed e;
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i + j <= n; ++i) {
       const Vec3 x = (double(n - i - j) * a + double(i) * b + double(j) * c) / n;
-      add_sample(e, x, bvh.closest_point(x).distance);
+      const int corner = i + j == 0 ? 0 : i == n ? 1 : j == n ? 2 : -1;
+      add_sample(
+          e, x,
+          corner >= 0 ? corner_distance[size_t(m.F(f, corner))] : bvh.closest_point(x).distance);
     }
   e.area = 0.5 * (b - a).cross(c - a).norm();
-  e.weighted *= e.area / (s * (s + 1) / 2);
+  e.weighted *= e.area / ((n + 1) * (n + 2) / 2);
   return e;
+}
+
+/// Per vertex of m, its distance to bvh's surface (one query each, in parallel).
+std::vector<double> vertex_distances(const surface::TriangleMesh& m,
+                                     const spatial::TriangleBVH& bvh) {
+  std::vector<double> d(size_t(m.V.rows()));
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t v = 0; v < std::ptrdiff_t(d.size()); ++v)
+    d[size_t(v)] = bvh.closest_point(m.V.row(v).transpose()).distance;
+  return d;
+}
+
+/// The lattice intervals of a triangle of longest edge `longest` against spacing h per
+/// interval: ⌈longest / h⌉, within [1, s − 1].
+int triangle_intervals(double longest, double h, int s) {
+  if (!(h > 0)) return s - 1;
+  return int(std::clamp(std::ceil(longest / h), 1.0, double(s - 1)));
+}
+
+/// The mean length of the quads' edges.
+double mean_quad_edge(const Points& V, const Quads& quads) {
+  double sum = 0;
+  for (Index q = 0; q < Index(quads.rows()); ++q)
+    for (int k = 0; k < 4; ++k)
+      sum += (point(V, quads(q, k)) - point(V, quads(q, (k + 1) % 4))).norm();
+  return quads.rows() > 0 ? sum / (4 * double(quads.rows())) : 0.0;
+}
+
+double longest_edge(const surface::TriangleMesh& m, Index f) {
+  const Vec3 a = m.corner(f, 0), b = m.corner(f, 1), c = m.corner(f, 2);
+  return std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
 }
 
 /// The quads split along the diagonal p0–p2 into (p0, p1, p2), (p0, p2, p3), over the
@@ -201,8 +235,12 @@ HausdorffReport hausdorff(const HexMesh& mesh, const spatial::TriangleBVH& surfa
       quads.rows(), [&](Index q) { return quad_samples(mesh.V, quads, q, surface_bvh, s); });
   const surface::TriangleMesh boundary = triangulate_quads(mesh.V, quads);
   const spatial::TriangleBVH boundary_bvh(boundary);
+  const std::vector<double> corner_distance = vertex_distances(surface, boundary_bvh);
+  const double spacing = mean_quad_edge(mesh.V, quads) / (s - 1);
   const Directed to_mesh = chunked_directed(surface.num_triangles(), [&](Index f) {
-    return triangle_samples(surface, f, boundary_bvh, s);
+    return triangle_samples(surface, f, boundary_bvh,
+                            triangle_intervals(longest_edge(surface, f), spacing, s),
+                            corner_distance);
   });
 
   HausdorffReport r;

@@ -52,18 +52,20 @@ struct HausdorffReport {
 /// `surface` (surface_bvh must be built over it).
 ///  - mesh → surface: each boundary quad sampled on the s × s grid u, v = i/(s−1) of its
 ///    bilinear parametrisation (corners included), distance by surface_bvh.closest_point;
-///  - surface → mesh: each input triangle sampled on the barycentric lattice with s points
-///    per edge (corners, edge and interior points: s(s+1)/2), distance to the boundary
-///    quads split into two triangles each along the diagonal from their first vertex.
+///  - surface → mesh: each input triangle sampled on the barycentric lattice with n + 1
+///    points per edge (corners, edge and interior points: (n+1)(n+2)/2), n = ⌈its longest
+///    edge / the quad sampling's spacing⌉ (the quads' mean edge length / (s − 1)) within
+///    [1, s − 1], so a triangle much smaller than the quads is sampled at its corners
+///    only, and each surface vertex is queried once; distance to the boundary quads split
+///    into two triangles each along the diagonal from their first vertex.
 ///    That triangulation departs from the bilinear patch by at most |p0 − p1 + p2 − p3|/4
 ///    per quad (as point sets they coincide for planar convex quads): an approximation
 ///    accepted for this direction.
 /// Ties: the first sample in element order, then sample order, keeps the maximum; the
 /// mesh side wins an exact tie. s = samples_per_edge ≥ 2 (BadOption otherwise); BadInput
 /// for a mesh without boundary or an empty surface.
-/// Cost: #B·s² + #F·s(s+1)/2 closest-point queries, O(log) each, plus building a BVH over
-/// 2#B triangles. Measured (s = 4, one busy core): 10k quads vs 100k triangles 0.6 s with
-/// the quads on the surface, 1.5 s with them far from it (queries slow down with distance).
+/// Cost: #B·s² + #V_surface + at most #F·(s(s+1)/2 − 3) closest-point queries, O(log)
+/// each, plus building a BVH over 2#B triangles.
 HausdorffReport hausdorff(const HexMesh& mesh, const spatial::TriangleBVH& surface_bvh,
                           const surface::TriangleMesh& surface, int samples_per_edge = 4);
 

@@ -223,6 +223,36 @@ TEST_CASE("fit_measures: Hausdorff distance to a larger cube is one-sided", "[fi
   }
 }
 
+TEST_CASE("fit_measures: a surface much finer than the quads is sampled at its vertices",
+          "[fit_measures]") {
+  // The larger cube of the test above, once in 8 triangles per face (each sampled on the
+  // full lattice) and once in 2 · 48² (legs 1.5/48, below the quads' sampling spacing
+  // 0.25/3: corners only). The same maximum (a corner of the larger cube, a vertex of
+  // both); the fine one's area-weighted mean is the exact mean distance of a face,
+  // ∫ sqrt(a² + dx² + dy²) / (1 + 2a)², dx = max(0, −x, x − 1) (midpoint rule), the
+  // coarse one's is biased towards its corners.
+  const double a = 0.25;
+  const HexMesh mesh = overlay_grid(unit_box(), 4);
+  const auto coarse = shapes::box(Vec3::Constant(-a), Vec3::Constant(1 + a), 2);
+  const auto fine = shapes::box(Vec3::Constant(-a), Vec3::Constant(1 + a), 48);
+  const HausdorffReport c = hausdorff(mesh, spatial::TriangleBVH(coarse), coarse);
+  const HausdorffReport f = hausdorff(mesh, spatial::TriangleBVH(fine), fine);
+  CHECK(f.surface_to_mesh_max == Approx(a * std::sqrt(3.0)).margin(1e-12));
+  CHECK(f.surface_to_mesh_max == c.surface_to_mesh_max);
+  const int n = 1000;
+  double sum = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = -a + (i + 0.5) * (1 + 2 * a) / n, y = -a + (j + 0.5) * (1 + 2 * a) / n;
+      const double dx = std::max({0.0, -x, x - 1}), dy = std::max({0.0, -y, y - 1});
+      sum += std::sqrt(a * a + dx * dx + dy * dy);
+    }
+  const double exact = sum / (double(n) * n);
+  CHECK(f.surface_to_mesh_mean == Approx(exact).epsilon(2e-3));
+  CHECK(c.surface_to_mesh_mean > 1.05 * exact);
+  CHECK(f.mesh_to_surface_max == Approx(a).margin(1e-12));
+}
+
 TEST_CASE("fit_measures: a sphere's enclosed volume lies between its two balls", "[fit_measures]") {
   const double r = 2;
   const Vec3 centre(5, -3, 7);
