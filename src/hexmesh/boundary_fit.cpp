@@ -86,16 +86,8 @@ Vec3 point(const HexMesh& mesh, Index v) {
 // thinner than the mesh, a vertex then lands on its own side, not on the far face.
 spatial::MeshPoint facing_closest(const spatial::TriangleBVH& tree, const Vec3& p, const Vec3& n,
                                   double reach) {
-  const surface::TriangleMesh& m = tree.mesh();
-  const spatial::MeshPoint plain = tree.closest_point(p);
-  if (plain.triangle < 0) return plain;
-  {
-    const Vec3 a = m.corner(plain.triangle, 0), b = m.corner(plain.triangle, 1),
-               c = m.corner(plain.triangle, 2);
-    if ((b - a).cross(c - a).dot(n) > 0) return plain;  // facing already: the common case
-  }
   const spatial::MeshPoint facing = tree.closest_point_facing(p, n, reach);
-  return facing.triangle >= 0 ? facing : plain;
+  return facing.triangle >= 0 ? facing : tree.closest_point(p);
 }
 
 // Each boundary vertex's outward normal: the sum of its quads' area vectors, normalised.
@@ -342,20 +334,23 @@ bool inside_triangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c,
   return true;
 }
 
-// The closest point of a surface vertex's patch (or of the whole surface) facing its way.
-spatial::MeshPoint SurfaceProjector::surface_point(Index vertex, const Vec3& p) const {
+// The surface a surface vertex keeps to: its patch's, or the whole surface.
+const spatial::TriangleBVH& SurfaceProjector::surface_tree(Index vertex) const {
   const Index patch = fit_.patch[size_t(vertex)];
-  return facing_closest(patch >= 0 ? *patches_->bvh[size_t(patch)] : bvh_, p,
-                        fit_.normal[size_t(vertex)], fit_.reach);
+  return patch >= 0 ? *patches_->bvh[size_t(patch)] : bvh_;
+}
+
+// The closest point of a surface vertex's surface facing its way.
+spatial::MeshPoint SurfaceProjector::surface_point(Index vertex, const Vec3& p) const {
+  return facing_closest(surface_tree(vertex), p, fit_.normal[size_t(vertex)], fit_.reach);
 }
 
 Mat3 SurfaceProjector::tangents(Index vertex, const Vec3& p, int dims, double step) const {
   if (fit_.role[size_t(vertex)] != VertexRole::surface || dims != 2)
     return VertexProjector::tangents(vertex, p, dims, step);
-  const Index patch = fit_.patch[size_t(vertex)];
   const spatial::MeshPoint q = surface_point(vertex, p);
   if (q.triangle < 0) return VertexProjector::tangents(vertex, p, dims, step);
-  const surface::TriangleMesh& m = (patch >= 0 ? *patches_->bvh[size_t(patch)] : bvh_).mesh();
+  const surface::TriangleMesh& m = surface_tree(vertex).mesh();
   const Vec3 a = m.corner(q.triangle, 0), b = m.corner(q.triangle, 1), c = m.corner(q.triangle, 2);
   const Vec3 n = (b - a).cross(c - a);
   if (!(n.norm() > 0) || !inside_triangle(q.point, a, b, c, n, step))

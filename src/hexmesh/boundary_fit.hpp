@@ -78,6 +78,7 @@ class SurfaceProjector final : public VertexProjector {
   Mat3 tangents(Index vertex, const Vec3& p, int dims, double step) const override;
 
  private:
+  const spatial::TriangleBVH& surface_tree(Index vertex) const;
   spatial::MeshPoint surface_point(Index vertex, const Vec3& p) const;
   const spatial::TriangleBVH& bvh_;
   const FeatureSet& features_;
