@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/option_error.hpp"
@@ -38,6 +39,10 @@ constexpr std::ptrdiff_t kParallelVertices = 64;
 constexpr double kEnergyFloor = 1e-4;
 // Soft-min sharpness of phase 3's ascent direction (scaled Jacobians lie in [−1, 1]).
 constexpr double kSoftMinBeta = 40;
+// Phase 1's relaxed sweeps: the rings of hexes around the inverted ones whose vertices
+// move, and the sweeps without a new fewest inverted before the phase stops.
+constexpr int kRelaxedRings = 2;
+constexpr int kRelaxedPatience = 10;
 
 using HexPoints = std::array<Vec3, 8>;
 // Orthonormal tangent directions: the first `dims` columns of u, the others zero.
@@ -387,28 +392,82 @@ double regularisation(double sigma_min, double eps) {
   return std::sqrt(eps * (eps - std::min(sigma_min, 0.0)));
 }
 
+// The vertices of the hexes within `rings` rings of hexes (sharing a vertex) around the
+// hexes with worst[h] ≤ 0: where the relaxed rule may move vertices.
+std::vector<char> near_inverted(const Problem& pb, const std::vector<double>& worst, int rings) {
+  const HexMesh& mesh = pb.mesh;
+  std::vector<char> active(size_t(mesh.vertices()), 0);
+  std::vector<Index> front;
+  for (Index h = 0; h < mesh.hexes(); ++h)
+    if (pb.movable[size_t(h)] && !(worst[size_t(h)] > 0))
+      for (int c = 0; c < 8; ++c)
+        if (const Index v = mesh.H(h, c); !active[size_t(v)]) {
+          active[size_t(v)] = 1;
+          front.push_back(v);
+        }
+  for (int ring = 0; ring < rings; ++ring) {
+    std::vector<Index> next;
+    for (const Index v : front)
+      for (const Index h : pb.around.around(v))
+        for (int c = 0; c < 8; ++c)
+          if (const Index w = mesh.H(h, c); !active[size_t(w)]) {
+            active[size_t(w)] = 1;
+            next.push_back(w);
+          }
+    front = std::move(next);
+  }
+  return active;
+}
+
+// The movable hexes with worst[h] ≤ 0, and the smallest worst[h] over the movable ones.
+std::pair<Index, double> inverted_movable(const Problem& pb, const std::vector<double>& worst) {
+  Index count = 0;
+  double sigma_min = kInf;
+  for (size_t h = 0; h < worst.size(); ++h)
+    if (pb.movable[h]) {
+      sigma_min = std::min(sigma_min, worst[h]);
+      count += !(worst[h] > 0);
+    }
+  return {count, sigma_min};
+}
+
 // Phase 1: sweeps with δ = regularisation(σ_min) for every hex, σ_min over the hexes that
 // can change, until none of them is inverted or max_iterations. When a sweep lowers the
 // energy (at its δ) by less than the tolerance with hexes still inverted, the strict rule
 // gave up: continue without it (Escobar's own acceptance, energy only;
-// relaxed_untangling) or stop.
+// relaxed_untangling) or stop. The relaxed sweeps move only the vertices within
+// kRelaxedRings of the inverted hexes (elsewhere valid hexes would fold for a lower
+// energy: on wj-narrow 24 inverted became 2,364), and stop after kRelaxedPatience sweeps
+// without fewer inverted hexes than the best so far; the phase ends at its best positions.
 void untangle(Problem& pb, const Colouring& colours, OptimizeReport& report) {
+  Index best = std::numeric_limits<Index>::max();
+  Points best_positions;
+  int since_best = 0;
   for (int it = 0; it < pb.options.max_iterations; ++it) {
     const std::vector<double> worst = worst_sample_dets(pb);
-    double sigma_min = kInf;
-    for (size_t h = 0; h < worst.size(); ++h)
-      if (pb.movable[h]) sigma_min = std::min(sigma_min, worst[h]);
-    if (sigma_min > 0) break;
+    const auto [inverted, sigma_min] = inverted_movable(pb, worst);
+    if (inverted < best) {
+      best = inverted;
+      best_positions = pb.mesh.V;
+      since_best = 0;
+    } else if (!pb.strict && ++since_best >= kRelaxedPatience) {
+      break;
+    }
+    if (inverted == 0) break;
     std::fill(pb.delta.begin(), pb.delta.end(),
               regularisation(sigma_min, pb.options.untangle_margin));
     const double before = mesh_energy(pb);
-    report.vertex_moves += sweep(pb, colours, nullptr, lower_energy, report.vertex_updates);
+    const std::vector<char> active =
+        pb.strict ? std::vector<char>() : near_inverted(pb, worst, kRelaxedRings);
+    report.vertex_moves +=
+        sweep(pb, colours, pb.strict ? nullptr : &active, lower_energy, report.vertex_updates);
     ++report.untangle_iterations;
     if (!pb.strict) ++report.relaxed_iterations;
     if (before - mesh_energy(pb) > pb.options.tolerance * std::abs(before)) continue;
     if (!pb.strict || !pb.options.relaxed_untangling) break;
     pb.strict = false;
   }
+  if (inverted_movable(pb, worst_sample_dets(pb)).first > best) pb.mesh.V = best_positions;
   pb.strict = true;
 }
 

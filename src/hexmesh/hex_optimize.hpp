@@ -12,7 +12,9 @@
 //     shaped by the same energy. Ends when no hex is inverted. Its steps first keep every
 //     valid hex valid; where that rule stalls with hexes still inverted (a fold that can
 //     only be undone by passing a neighbour through zero) the phase goes on with
-//     Escobar's own acceptance, energy decrease only (relaxed_untangling).
+//     Escobar's own acceptance, energy decrease only (relaxed_untangling), on the vertices
+//     within two rings of hexes of the inverted ones, and ends at the positions with the
+//     fewest inverted hexes it reached.
 //  2. smooth — the same energy with δ = 0 (a barrier at det T = 0) on the valid hexes
 //     (any still inverted keep a δ > 0, so that their vertices can still move):
 //       μ(T) = |T|²_F / (3 det(T)^(2/3)) − 1 + size_weight · ((det T + 1/det T)/2 − 1)

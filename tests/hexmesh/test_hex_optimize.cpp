@@ -105,6 +105,24 @@ HexMesh sphere_grid(Index n, std::vector<VertexRole>& role) {
   return m;
 }
 
+// Appends a mirrored unit hex at x + 5 whose corners are fixed but corner 0: no move of one
+// corner makes it valid, so the untangling always stalls with it inverted.
+void add_hopeless_hex(HexMesh& m, std::vector<VertexRole>& role) {
+  const Index base = m.vertices();
+  const HexMesh c = overlay_grid(cube(0, 1), 1);
+  m.V.conservativeResize(base + 8, 3);
+  m.H.conservativeResize(m.hexes() + 1, 8);
+  for (Index v = 0; v < 8; ++v) {
+    m.V.row(base + v) = c.V.row(v);
+    m.V(base + v, 0) += 5;
+    m.V(base + v, 2) = 1 - m.V(base + v, 2);
+    role.push_back(v == 0 ? VertexRole::free : VertexRole::fixed);
+  }
+  for (int k = 0; k < 8; ++k) m.H(m.hexes() - 1, k) = base + c.H(0, k);
+  m.level.push_back(0);
+  m.on_box.resize(size_t(m.vertices()), 0);
+}
+
 std::vector<Mat3> uniform_target(const HexMesh& m, const Mat3& w) {
   return std::vector<Mat3>(size_t(m.hexes()), w);
 }
@@ -334,6 +352,40 @@ TEST_CASE("hex_optimize: where the strict rule stalls, the relaxed untangling go
   CHECK(strict.inverted_after > 0);  // measured 13
   CHECK(relaxed.relaxed_iterations > 0);
   CHECK(relaxed.inverted_after == 0);
+}
+
+TEST_CASE("hex_optimize: the relaxed untangling does not fold valid hexes away from the stall",
+          "[hex_optimize]") {
+  // A sphere grid whose layer under the surface is pulled up to 0.9 of the radius, perturbed,
+  // with flat targets (a third as thick in z), beside a hex that can never be valid: the
+  // strict rule leaves only that one inverted. Energy-only sweeps over the whole mesh, with
+  // the large δ the hopeless hex sets, folded 4–7 valid hexes (wj-narrow: 24 became 2,364).
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    Index inverted[2];
+    for (const bool relaxed : {false, true}) {
+      std::vector<VertexRole> role;
+      HexMesh m = sphere_grid(10, role);
+      for (Index v = 0; v < m.vertices(); ++v) {
+        const Vec3 p = m.V.row(v).transpose();
+        if (role[size_t(v)] == VertexRole::free && p.cwiseAbs().maxCoeff() > 0.8 - 1e-9)
+          m.V.row(v) = (0.9 * p / p.norm()).transpose();
+      }
+      perturb(m, role, 0.03, seed);
+      add_hopeless_hex(m, role);
+      std::vector<Mat3> target = uniform_target(m, Vec3(0.2, 0.2, 0.06).asDiagonal());
+      target.back() = Mat3::Identity();
+      OptimizeOptions options;
+      options.relaxed_untangling = relaxed;
+      options.worst_iterations = 0;
+      const Sphere sphere;
+      const auto r = optimize_hexes(m, role, &sphere, target, options);
+      print(relaxed ? "thin layer and a hopeless hex, relaxed" : "the same, strict", r);
+      inverted[relaxed] = r.inverted_after;
+      CHECK(r.still_inverted.back() == m.hexes() - 1);
+    }
+    CHECK(inverted[0] == 1);
+    CHECK(inverted[1] == 1);
+  }
 }
 
 TEST_CASE("hex_optimize: options and inputs are checked", "[hex_optimize]") {
