@@ -14,7 +14,7 @@ namespace {
 
 constexpr int kReleaseRounds = 6;       // optimisations again after releasing features, at most
 constexpr double kReleaseBelow = 0.05;  // features released around hexes below this quality
-constexpr int kFreeRounds = 2;    // optimisations again after freeing boundary vertices, at most
+constexpr int kFreeRounds = 3;    // optimisations again after freeing boundary vertices, at most
 constexpr int kLocalRings = 3;    // rings of hexes optimised again around the poor ones
 constexpr Index kFreeAtMost = 8;  // inverted hexes freeing is tried on (or 0.1 % of the hexes)
 
@@ -123,6 +123,18 @@ Index free_boundary(const HexMesh& mesh, const std::vector<Index>& inverted, Bou
   return freed;
 }
 
+// The hexes sharing a vertex with one of `hexes` (these included), ascending.
+std::vector<Index> hexes_touching(const HexMesh& mesh, const VertexHexes& around,
+                                  const std::vector<Index>& hexes) {
+  std::vector<Index> out;
+  for (const Index h : hexes)
+    for (int k = 0; k < 8; ++k)
+      for (const Index g : around.around(mesh.H(h, k))) out.push_back(g);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 // Whether a vertex freed in a round (free now, not before) moved farther from where it was
 // than twice its mean distance to the other corners of its hexes (the local size).
 bool freed_too_far(const HexMesh& mesh, const VertexHexes& around, const Points& before,
@@ -150,6 +162,22 @@ std::vector<Index> hexes_at_most(const HexMesh& mesh, double quality) {
   for (Index h = 0; h < mesh.hexes(); ++h)
     if (!(sj[size_t(h)] > quality)) out.push_back(h);
   return out;
+}
+
+// What the last resort repairs: the inverted hexes, or when there are none, the nearly
+// flat ones (min scaled Jacobian ≤ kReleaseBelow, of no more use to a solver).
+struct Damage {
+  std::vector<Index> inverted, flat;
+  const std::vector<Index>& targets() const { return inverted.empty() ? flat : inverted; }
+  /// Fewer inverted, or as few and fewer flat.
+  bool better_than(const Damage& d) const {
+    return inverted.size() < d.inverted.size() ||
+           (inverted.size() == d.inverted.size() && flat.size() < d.flat.size());
+  }
+};
+
+Damage damage_of(const HexMesh& mesh) {
+  return {hexes_at_most(mesh, 0), hexes_at_most(mesh, kReleaseBelow)};
 }
 
 // Validity before features: the curve and corner vertices of the hexes the optimisation
@@ -193,17 +221,20 @@ void validity_rounds(BodyFit& fit, Optimize&& optimize) {
     if (poor.empty() || release_features(fit.mesh, around, poor, fit.boundary) == 0) break;
     again(poor);
   }
-  std::vector<Index> inverted = hexes_at_most(fit.mesh, 0);
+  Damage damage = damage_of(fit.mesh);
   for (int round = 0; round < kFreeRounds; ++round) {
-    if (inverted.empty() || Index(inverted.size()) > local_repair_limit(fit.mesh)) break;
+    const std::vector<Index>& target = damage.targets();
+    if (target.empty() || Index(target.size()) > local_repair_limit(fit.mesh)) break;
     const Points kept = fit.mesh.V;
     const BoundaryFit kept_boundary = fit.boundary;
-    if (free_boundary(fit.mesh, inverted, fit.boundary) == 0) break;
-    again(inverted);
-    std::vector<Index> after = hexes_at_most(fit.mesh, 0);
-    if (after.size() < inverted.size() &&
+    if (free_boundary(fit.mesh, target, fit.boundary) == 0 &&
+        free_boundary(fit.mesh, hexes_touching(fit.mesh, around, target), fit.boundary) == 0)
+      break;
+    again(target);
+    Damage after = damage_of(fit.mesh);
+    if (after.better_than(damage) &&
         !freed_too_far(fit.mesh, around, kept, kept_boundary.role, fit.boundary.role)) {
-      inverted = std::move(after);
+      damage = std::move(after);
       continue;
     }
     fit.mesh.V = kept;  // no better, or a vertex wandered off: the round is undone

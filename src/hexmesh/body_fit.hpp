@@ -18,8 +18,11 @@
 //     those hexes and of the hexes sharing a vertex with them become plain surface
 //     vertices (their curves no longer count as captured) and the optimisation runs
 //     again around them (3 rings of hexes; the rest held), 6 times at most; hexes still inverted
-//     after that, when they are few (at most 8 or 0.1 % of the hexes), have their boundary vertices
-//     set free (off the surface, the last resort), twice at most.
+//     after that (when none is, those below 0.05), when they are few (at most 8 or 0.1 % of
+//     the hexes), have their boundary vertices set free (off the surface, the last resort;
+//     when all of them are free already, those of the hexes sharing a vertex with them),
+//     three times at most, a round kept only if it leaves fewer inverted, or as few and
+//     fewer below 0.05.
 #include <cstdint>
 #include <vector>
 

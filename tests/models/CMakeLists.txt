@@ -16,7 +16,13 @@ target_link_libraries(test_models_hex PRIVATE Catch2::Catch2 octometric::octomet
 target_compile_definitions(test_models_hex PRIVATE
   OCTOMETRIC_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/models"
   OCTOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# One test case, so registered directly (catch_discover_tests would split the label list).
-add_test(NAME "models: the hex stage on every shared model" COMMAND test_models_hex)
+# Each test case registered directly (catch_discover_tests would split the label list).
+add_test(NAME "models: the hex stage on every shared model"
+         COMMAND test_models_hex "every shared model's 16^3 overlay grid relocates without inverting inside")
 set_tests_properties("models: the hex stage on every shared model"
                      PROPERTIES LABELS "models;nightly" SKIP_RETURN_CODE 77 TIMEOUT 900)
+# The body-fitted mesh of every closed model at the field's size: about 8 minutes on 2 cores.
+add_test(NAME "models: the body-fitted mesh of every closed shared model"
+         COMMAND test_models_hex "every closed shared model gets a body-fitted mesh with no inverted hex")
+set_tests_properties("models: the body-fitted mesh of every closed shared model"
+                     PROPERTIES LABELS "models;nightly" SKIP_RETURN_CODE 77 TIMEOUT 2400)

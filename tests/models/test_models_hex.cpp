@@ -4,13 +4,17 @@
 // is inverted after relocation. The smallest inside scaled Jacobian, the inside counts
 // and the time of each model are reported (WARN), not asserted. Skipped (77) without
 // ../shared/models/. Labelled `nightly` (tests/models/CMakeLists.txt): about 2 minutes.
+// Then the body-fitted mesh (hex.fit) of every closed model at the field's size: no hex
+// inverted; the three models that are not closed are refused as such.
 #define CATCH_CONFIG_RUNNER
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/stopwatch.hpp"
 #include "io/read_surface.hpp"
@@ -55,5 +59,45 @@ TEST_CASE("every shared model's 16^3 overlay grid relocates without inverting in
               << hex.after.mean_scaled_jacobian << "), " << hex.relocation.iterations
               << " iterations, " << watch.seconds() << " s");
   }
+  WARN("all models: " << all.seconds() << " s");
+}
+
+TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted hex") {
+  set_log_quiet(true);
+  std::ifstream in(std::filesystem::path(OCTOMETRIC_SOURCE_DIR) /
+                   "tests/models/octree_expected.json");
+  REQUIRE(in);
+  const auto expected = nlohmann::json::parse(in);
+  const Stopwatch all;
+  int fitted = 0, refused = 0;
+  for (const auto& item : expected["models"].items()) {
+    const std::string name = item.key();
+    INFO(name);
+    pipeline::PipelineOptions options;
+    options.metric.gradation = 0.3;
+    options.hex.grid_from_field = true;
+    options.hex.fit = true;
+    Summary summary;
+    const Stopwatch watch;
+    const auto mesh = io::read_surface(kModels / name);
+    try {
+      const auto run = pipeline::run_pipeline(mesh, name, pipeline::Stage::hex, options, summary);
+      REQUIRE(run.hexfit);
+      const auto& sj = run.hexfit->fit.scaled_jacobian;
+      REQUIRE(!sj.empty());
+      const double worst = *std::min_element(sj.begin(), sj.end());
+      CHECK(worst > 0);
+      ++fitted;
+      WARN(name << ": " << sj.size() << " hexes, min scaled Jacobian " << worst << ", Hausdorff "
+                << run.hexfit->relative(run.hexfit->hausdorff.hausdorff) << ", " << watch.seconds()
+                << " s");
+    } catch (const BadInput& e) {
+      // Only a surface that is not closed may be refused.
+      CHECK(std::string(e.what()).find("is not closed") != std::string::npos);
+      ++refused;
+    }
+  }
+  CHECK(fitted == 16);  // the 15 closed models and the 1.55M-triangle horse
+  CHECK(refused == 3);  // motor_dirty, spider_degenerate, bunny_scan_open
   WARN("all models: " << all.seconds() << " s");
 }
