@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -26,6 +27,16 @@ namespace {
 
 const std::filesystem::path kModels = OCTOMETRIC_MODELS_DIR;
 
+// The models of tests/models/octree_expected.json, in its order.
+std::vector<std::string> model_names() {
+  std::ifstream in(std::filesystem::path(OCTOMETRIC_SOURCE_DIR) /
+                   "tests/models/octree_expected.json");
+  REQUIRE(in);
+  std::vector<std::string> names;
+  for (const auto& item : nlohmann::json::parse(in)["models"].items()) names.push_back(item.key());
+  return names;
+}
+
 }  // namespace
 
 int main(int argc, char* argv[]) {
@@ -35,13 +46,9 @@ int main(int argc, char* argv[]) {
 
 TEST_CASE("every shared model's 16^3 overlay grid relocates without inverting inside") {
   set_log_quiet(true);
-  std::ifstream in(std::filesystem::path(OCTOMETRIC_SOURCE_DIR) /
-                   "tests/models/octree_expected.json");
-  REQUIRE(in);
-  const auto expected = nlohmann::json::parse(in);
+  const auto names = model_names();
   const Stopwatch all;
-  for (const auto& item : expected["models"].items()) {
-    const std::string name = item.key();
+  for (const std::string& name : names) {
     INFO(name);
     pipeline::PipelineOptions options;
     options.metric.gradation = 0.3;
@@ -64,14 +71,10 @@ TEST_CASE("every shared model's 16^3 overlay grid relocates without inverting in
 
 TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted hex") {
   set_log_quiet(true);
-  std::ifstream in(std::filesystem::path(OCTOMETRIC_SOURCE_DIR) /
-                   "tests/models/octree_expected.json");
-  REQUIRE(in);
-  const auto expected = nlohmann::json::parse(in);
+  const auto names = model_names();
   const Stopwatch all;
   int fitted = 0, refused = 0;
-  for (const auto& item : expected["models"].items()) {
-    const std::string name = item.key();
+  for (const std::string& name : names) {
     INFO(name);
     pipeline::PipelineOptions options;
     options.metric.gradation = 0.3;
