@@ -32,8 +32,10 @@ std::vector<std::string> model_names() {
   std::ifstream in(std::filesystem::path(OCTOMETRIC_SOURCE_DIR) /
                    "tests/models/octree_expected.json");
   REQUIRE(in);
+  const auto expected = nlohmann::json::parse(in);  // kept: items() refers into it
   std::vector<std::string> names;
-  for (const auto& item : nlohmann::json::parse(in)["models"].items()) names.push_back(item.key());
+  for (const auto& item : expected["models"].items()) names.push_back(item.key());
+  REQUIRE(names.size() == 19);
   return names;
 }
 
