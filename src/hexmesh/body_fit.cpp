@@ -69,22 +69,7 @@ Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
 std::vector<VertexRole> local_roles(const HexMesh& mesh, const VertexHexes& around,
                                     const std::vector<VertexRole>& role,
                                     const std::vector<Index>& poor) {
-  std::vector<char> near(size_t(mesh.vertices()), 0);
-  std::vector<Index> front;
-  for (Index h : poor)
-    for (int k = 0; k < 8; ++k) front.push_back(mesh.H(h, k));
-  for (Index v : front) near[size_t(v)] = 1;
-  for (int ring = 0; ring < kLocalRings; ++ring) {
-    std::vector<Index> next;
-    for (Index v : front)
-      for (Index h : around.around(v))
-        for (int k = 0; k < 8; ++k)
-          if (const Index w = mesh.H(h, k); !near[size_t(w)]) {
-            near[size_t(w)] = 1;
-            next.push_back(w);
-          }
-    front = std::move(next);
-  }
+  const std::vector<char> near = vertices_near(mesh, around, poor, kLocalRings);
   std::vector<VertexRole> out = role;
   for (size_t v = 0; v < out.size(); ++v)
     if (!near[v]) out[v] = VertexRole::fixed;

@@ -392,31 +392,13 @@ double regularisation(double sigma_min, double eps) {
   return std::sqrt(eps * (eps - std::min(sigma_min, 0.0)));
 }
 
-// The vertices of the hexes within `rings` rings of hexes (sharing a vertex) around the
-// hexes with worst[h] ≤ 0: where the relaxed rule may move vertices.
+// The vertices within `rings` rings of hexes of the movable hexes with worst[h] ≤ 0: where
+// the relaxed rule may move vertices.
 std::vector<char> near_inverted(const Problem& pb, const std::vector<double>& worst, int rings) {
-  const HexMesh& mesh = pb.mesh;
-  std::vector<char> active(size_t(mesh.vertices()), 0);
-  std::vector<Index> front;
-  for (Index h = 0; h < mesh.hexes(); ++h)
-    if (pb.movable[size_t(h)] && !(worst[size_t(h)] > 0))
-      for (int c = 0; c < 8; ++c)
-        if (const Index v = mesh.H(h, c); !active[size_t(v)]) {
-          active[size_t(v)] = 1;
-          front.push_back(v);
-        }
-  for (int ring = 0; ring < rings; ++ring) {
-    std::vector<Index> next;
-    for (const Index v : front)
-      for (const Index h : pb.around.around(v))
-        for (int c = 0; c < 8; ++c)
-          if (const Index w = mesh.H(h, c); !active[size_t(w)]) {
-            active[size_t(w)] = 1;
-            next.push_back(w);
-          }
-    front = std::move(next);
-  }
-  return active;
+  std::vector<Index> inverted;
+  for (Index h = 0; h < pb.mesh.hexes(); ++h)
+    if (pb.movable[size_t(h)] && !(worst[size_t(h)] > 0)) inverted.push_back(h);
+  return vertices_near(pb.mesh, pb.around, inverted, rings);
 }
 
 // The movable hexes with worst[h] ≤ 0, and the smallest worst[h] over the movable ones.

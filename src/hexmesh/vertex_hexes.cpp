@@ -14,4 +14,25 @@ VertexHexes vertex_hexes(const HexMesh& mesh) {
   return vh;
 }
 
+std::vector<char> vertices_near(const HexMesh& mesh, const VertexHexes& around,
+                                const std::vector<Index>& hexes, int rings) {
+  std::vector<char> near(size_t(mesh.vertices()), 0);
+  std::vector<Index> front;
+  const auto reach = [&](Index v) {
+    if (near[size_t(v)]) return;
+    near[size_t(v)] = 1;
+    front.push_back(v);
+  };
+  for (const Index h : hexes)
+    for (int c = 0; c < 8; ++c) reach(mesh.H(h, c));
+  for (int ring = 0; ring < rings; ++ring) {
+    const std::vector<Index> ring_front = std::move(front);
+    front.clear();
+    for (const Index v : ring_front)
+      for (const Index h : around.around(v))
+        for (int c = 0; c < 8; ++c) reach(mesh.H(h, c));
+  }
+  return near;
+}
+
 }  // namespace octometric::hexmesh

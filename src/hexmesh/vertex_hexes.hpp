@@ -19,4 +19,9 @@ struct VertexHexes {
 /// O(#V + #H), deterministic.
 VertexHexes vertex_hexes(const HexMesh& mesh);
 
+/// Per vertex, whether it is a corner of one of `hexes` or of a hex within `rings` rings
+/// of hexes (sharing a vertex) around them.
+std::vector<char> vertices_near(const HexMesh& mesh, const VertexHexes& around,
+                                const std::vector<Index>& hexes, int rings);
+
 }  // namespace octometric::hexmesh
