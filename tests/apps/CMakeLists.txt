@@ -5,3 +5,8 @@ target_link_libraries(test_apps PRIVATE octometric_test_main octometric_warnings
 target_compile_definitions(test_apps PRIVATE OCTOMETRIC_CLI="$<TARGET_FILE:octometric>")
 add_dependencies(test_apps octometric)
 catch_discover_tests(test_apps TEST_PREFIX "apps: " PROPERTIES LABELS "apps" SKIP_RETURN_CODE 77)
+# wj-narrow with its body-fitted mesh, probed across its channels: about 5 minutes.
+add_test(NAME "apps: wj-narrow's body-fitted mesh keeps its channels thin"
+         COMMAND test_apps "wj-narrow's body-fitted mesh keeps its channels thin")
+set_tests_properties("apps: wj-narrow's body-fitted mesh keeps its channels thin"
+                     PROPERTIES LABELS "apps;nightly" TIMEOUT 1800)

@@ -1,6 +1,12 @@
 // Regression runs of the shipped cases: cases/<name>/expected.json lists figures of
 // summary.json with tolerances, or {"key": A, "above": B} for figure A > figure B;
-// tools/bless_case.py rewrites the values on purpose (never the comparisons).
+// tools/bless_case.py rewrites the values on purpose (never the comparisons). Where the
+// run writes a body-fitted mesh, the channels of the case's truth.json are probed across.
+#include <vtkCellLocator.h>
+#include <vtkNew.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -9,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "core/types.hpp"
 
 using octometric::testing::quote;
 using octometric::testing::run_cli;
@@ -33,6 +40,72 @@ const nlohmann::json* find_dotted(const nlohmann::json& j, const std::string& ke
     start = dot + 1;
   }
   return node;
+}
+
+using octometric::Vec3;
+
+// The hexes of `grid` met along the segment p ± half n (sampled at 2,000 points), in order.
+std::vector<vtkIdType> hexes_along(vtkCellLocator* locator, const Vec3& p, const Vec3& n,
+                                   double half) {
+  std::vector<vtkIdType> met;
+  constexpr int kSamples = 2000;
+  for (int i = 0; i <= kSamples; ++i) {
+    const Vec3 x = p + (2.0 * i / kSamples - 1.0) * half * n;
+    double xyz[3] = {x[0], x[1], x[2]};
+    const vtkIdType c = locator->FindCell(xyz);
+    if (c >= 0 && std::find(met.begin(), met.end(), c) == met.end()) met.push_back(c);
+  }
+  return met;
+}
+
+// The extent of cell c of `grid` along the unit direction d.
+double extent(vtkUnstructuredGrid* grid, vtkIdType c, const Vec3& d) {
+  vtkCell* cell = grid->GetCell(c);
+  double lo = 1e300, hi = -1e300;
+  for (vtkIdType k = 0; k < cell->GetNumberOfPoints(); ++k) {
+    double x[3];
+    grid->GetPoint(cell->GetPointId(k), x);
+    const double s = d[0] * x[0] + d[1] * x[1] + d[2] * x[2];
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  return hi - lo;
+}
+
+// Thin walls stay thin: along each probe's normal through its channel (truth.json), the
+// body-fitted mesh has at least 2 hexes, flat across the channel (on average at most half
+// as thick along the normal as they are wide along the channel). Returns the probes.
+int check_channels(const std::filesystem::path& truth_path, const std::filesystem::path& vtu) {
+  std::ifstream in(truth_path);
+  const auto truth = nlohmann::json::parse(in);
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(vtu.string().c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  REQUIRE(grid->GetNumberOfCells() > 0);
+  vtkNew<vtkCellLocator> locator;
+  locator->SetDataSet(grid);
+  locator->BuildLocator();
+  int probes = 0;
+  for (const auto& probe : truth.at("probes")) {
+    const auto pt = probe.at("point"), nm = probe.at("normal");
+    const Vec3 p(pt[0].get<double>(), pt[1].get<double>(), pt[2].get<double>());
+    const Vec3 n = Vec3(nm[0].get<double>(), nm[1].get<double>(), nm[2].get<double>()).normalized();
+    const double width = probe.at("width").get<double>();
+    const std::vector<vtkIdType> met = hexes_along(locator, p, n, 0.75 * width);
+    const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    double across = 0, along = 0;
+    for (vtkIdType c : met) {
+      across += extent(grid, c, n);
+      along += std::max(extent(grid, c, t1), extent(grid, c, t2));
+    }
+    INFO(probe.at("name").get<std::string>()
+         << ": " << met.size() << " hexes, across " << across << ", along " << along);
+    CHECK(met.size() >= 2);
+    CHECK(across < 0.5 * along);
+    ++probes;
+  }
+  return probes;
 }
 
 const std::filesystem::path kCases = std::filesystem::path(OCTOMETRIC_SOURCE_DIR) / "cases";
@@ -78,6 +151,12 @@ int check_case(const std::string& name) {
       CHECK(std::abs(got->get<double>() - value) <= abs_tol + rel_tol * std::abs(value));
       ++checked;
     }
+    if (expected.at("figures").contains("hexfit.elements")) {  // the case fits a mesh
+      const auto truth = entry.path() / "truth.json", fitted = out / "run" / "hex_mesh.vtu";
+      REQUIRE(std::filesystem::exists(truth));
+      REQUIRE(std::filesystem::exists(fitted));
+      checked += check_channels(truth, fitted);
+    }
   }
   return checked;
 }
@@ -96,6 +175,22 @@ TEST_CASE("shipped case wj-medium reproduces its expected figures") {
 }
 TEST_CASE("shipped case wj-narrow reproduces its expected figures") {
   CHECK(check_case("wj-narrow") > 10);
+}
+
+// wj-narrow's case does not fit a mesh (it would take minutes): run it with --hex.fit true
+// (nightly, tests/apps/CMakeLists.txt).
+TEST_CASE("wj-narrow's body-fitted mesh keeps its channels thin", "[.nightly]") {
+  const auto dir = kCases / "wj-narrow";
+  TempDir out("case");
+  const auto r =
+      run_cli("run " + quote(dir / "input.stl") + " --config " + quote(dir / "case.ini") +
+              " --out " + quote(out / "run") + " --quiet --hex.fit true");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  std::ifstream summary_in(out / "run" / "summary.json");
+  const auto summary = nlohmann::json::parse(summary_in);
+  CHECK(summary.at("hexfit").at("inverted").get<long>() == 0);
+  CHECK(check_channels(dir / "truth.json", out / "run" / "hex_mesh.vtu") == 6);
 }
 
 TEST_CASE("every shipped case with an expected.json has its test") {
