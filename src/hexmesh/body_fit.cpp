@@ -286,6 +286,7 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
     return optimize_hexes(fit.mesh, local_roles(fit.mesh, around, fit.boundary.role, poor),
                           &projector, targets, options.optimize);
   });
+  fit.polish = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, options.optimize);
   for (size_t c = 0; c < features.curves.size(); ++c)
     if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {
       --fit.boundary.curves_captured;

@@ -22,7 +22,8 @@
 //     the hexes), have their boundary vertices set free (off the surface, the last resort;
 //     when all of them are free already, those of the hexes sharing a vertex with them),
 //     three times at most, a round kept only if it leaves fewer inverted, or as few and
-//     fewer below 0.05.
+//     fewer below 0.05. Last, polish_worst_hexes: joint max–min steps of the corners of
+//     the hexes still below the quality goal.
 #include <cstdint>
 #include <vector>
 
@@ -51,6 +52,7 @@ struct BodyFit {
   PillowReport buffer;
   BoundaryFit boundary;
   OptimizeReport optimize;
+  OptimizeReport polish;  ///< polish_worst_hexes after the validity rounds
   double core_s = 0, buffer_s = 0, projection_s = 0, optimize_s = 0;
 };
 

@@ -494,6 +494,112 @@ void raise_worst_hexes(Problem& pb, const Colouring& colours, OptimizeReport& re
   }
 }
 
+// The hexes around the vertices `moved` (ascending, once each).
+std::vector<Index> hexes_around(const Problem& pb, const std::vector<Index>& moved) {
+  std::vector<Index> hexes;
+  for (const Index v : moved)
+    for (const Index g : pb.around.around(v)) hexes.push_back(g);
+  std::sort(hexes.begin(), hexes.end());
+  hexes.erase(std::unique(hexes.begin(), hexes.end()), hexes.end());
+  return hexes;
+}
+
+// The corner scaled Jacobians of `hexes` at the mesh's positions: their minimum and their
+// soft-min −log(Σ e^(−β(q − shift)))/β + shift.
+std::array<double, 2> hexes_scaled_jacobians(const Problem& pb, const std::vector<Index>& hexes,
+                                             double shift) {
+  double worst = kInf, sum = 0;
+  for (const Index g : hexes) {
+    const HexPoints x = hex_points(pb.mesh, g, -1, Vec3::Zero());
+    for (int c = 0; c < 8; ++c) {
+      const double q = corner_scaled_jacobian(x, c);
+      worst = std::min(worst, q);
+      sum += std::exp(-kSoftMinBeta * (q - shift));
+    }
+  }
+  return {worst, shift - std::log(sum) / kSoftMinBeta};
+}
+
+// One joint max–min step of the movable corners of hex h (phase 3, after the single-vertex
+// steps stall: a worst hex whose quality no one corner's move raises, as a thin buffer hex
+// under wide faces): up the soft-min's gradient over all of them at once (central
+// differences in each corner's tangent space), the largest corner's step a quarter of its
+// ℓ_v, halved until the hexes' smallest corner scaled Jacobian rises with no hex around
+// them spoiled (no_hex_spoiled's rule) or inverted; else the corners are put back.
+bool raise_hex_jointly(Problem& pb, Index h) {
+  std::vector<Index> moved;
+  for (int c = 0; c < 8; ++c)
+    if (pb.role[size_t(pb.mesh.H(h, c))] != VertexRole::fixed) moved.push_back(pb.mesh.H(h, c));
+  if (moved.empty()) return false;
+  const std::vector<Index> hexes = hexes_around(pb, moved);
+  std::vector<double> before(hexes.size());
+  std::vector<char> valid(hexes.size());
+  for (size_t i = 0; i < hexes.size(); ++i) {
+    const HexPoints x = hex_points(pb.mesh, hexes[i], -1, Vec3::Zero());
+    before[i] = hex_min_scaled_jacobian(x);
+    valid[i] = hex_valid(x);
+  }
+  const double m0 = hexes_scaled_jacobians(pb, hexes, 0)[0];
+  std::vector<Vec3> p(moved.size()), ascent(moved.size(), Vec3::Zero());
+  double reach = kInf;  // the smallest ℓ_v / |ascent_v|
+  for (size_t i = 0; i < moved.size(); ++i) {
+    const Index v = moved[i];
+    p[i] = pb.mesh.V.row(v);
+    const double length = mean_edge_length(pb, v, p[i]);
+    if (!(length > 0)) return false;
+    const Basis u = tangent_basis(pb, v, p[i], 1e-4 * length);
+    const double step = 1e-6 * length;
+    for (int j = 0; j < u.dims; ++j) {
+      pb.mesh.V.row(v) = (p[i] + step * u.u.col(j)).transpose();
+      const double up = hexes_scaled_jacobians(pb, hexes, m0)[1];
+      pb.mesh.V.row(v) = (p[i] - step * u.u.col(j)).transpose();
+      const double down = hexes_scaled_jacobians(pb, hexes, m0)[1];
+      ascent[i] += (up - down) / (2 * step) * u.u.col(j);
+    }
+    pb.mesh.V.row(v) = p[i].transpose();
+    if (!ascent[i].allFinite()) return false;
+    if (ascent[i].norm() > 0) reach = std::min(reach, length / ascent[i].norm());
+  }
+  if (!std::isfinite(reach)) return false;
+  double t = 0.25 * reach;
+  for (int k = 0; k <= pb.options.line_search_halvings; ++k, t *= 0.5) {
+    for (size_t i = 0; i < moved.size(); ++i)
+      pb.mesh.V.row(moved[i]) = constrained(pb, moved[i], p[i] + t * ascent[i]).transpose();
+    const double m1 = hexes_scaled_jacobians(pb, hexes, m0)[0];
+    bool ok = m1 > m0;
+    const double floor = std::min(m1, pb.options.quality_goal);
+    for (size_t i = 0; ok && i < hexes.size(); ++i) {
+      const HexPoints x = hex_points(pb.mesh, hexes[i], -1, Vec3::Zero());
+      ok = hex_min_scaled_jacobian(x) >= std::min(before[i], floor) && (!valid[i] || hex_valid(x));
+    }
+    if (ok) return true;
+  }
+  for (size_t i = 0; i < moved.size(); ++i) pb.mesh.V.row(moved[i]) = p[i].transpose();
+  return false;
+}
+
+// Phase 3's last part: joint steps of the hexes still below quality_goal, worst first
+// (ties by id), one at a time, until none rises or worst_iterations rounds.
+void raise_worst_jointly(Problem& pb, OptimizeReport& report) {
+  for (int it = 0; it < pb.options.worst_iterations; ++it) {
+    const std::vector<double> quality = min_scaled_jacobians(pb.mesh);
+    std::vector<Index> poor;
+    for (Index h = 0; h < pb.mesh.hexes(); ++h)
+      if (pb.movable[size_t(h)] && quality[size_t(h)] < pb.options.quality_goal) poor.push_back(h);
+    std::sort(poor.begin(), poor.end(), [&](Index a, Index b) {
+      return quality[size_t(a)] != quality[size_t(b)] ? quality[size_t(a)] < quality[size_t(b)]
+                                                      : a < b;
+    });
+    std::int64_t moved = 0;
+    for (const Index h : poor) {
+      ++report.vertex_updates;
+      if (raise_hex_jointly(pb, h)) ++moved;
+    }
+    report.vertex_moves += moved;
+    if (moved == 0) return;
+  }
+}
+
 // Per hex, whether any of its vertices may move.
 std::vector<char> movable_hexes(const HexMesh& mesh, const std::vector<VertexRole>& role) {
   std::vector<char> movable(size_t(mesh.hexes()), 0);
@@ -615,6 +721,31 @@ OptimizeReport optimize_hexes(HexMesh& mesh, const std::vector<VertexRole>& role
   report.min_sj_after = min_sj;
   report.mean_sj_after = mean_sj;
   report.converged = smoothed && report.inverted_after == 0;
+  report.seconds = clock.seconds();
+  return report;
+}
+
+OptimizeReport polish_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& role,
+                                  const VertexProjector* projector,
+                                  const OptimizeOptions& options) {
+  Stopwatch clock;
+  OptimizeReport report;
+  const VertexHexes around = vertex_hexes(mesh);
+  Problem pb{mesh,
+             around,
+             role,
+             projector,
+             options,
+             target_inverses(mesh, {}),
+             std::vector<double>(size_t(mesh.hexes()), 0.0),
+             movable_hexes(mesh, role)};
+  const Colouring colours = colour_vertices(mesh, around, role);
+  report.min_sj_before = quality_summary(mesh)[0];
+  raise_worst_hexes(pb, colours, report);
+  raise_worst_jointly(pb, report);
+  const auto [min_sj, mean_sj] = quality_summary(mesh);
+  report.min_sj_after = min_sj;
+  report.mean_sj_after = mean_sj;
   report.seconds = clock.seconds();
   return report;
 }

@@ -119,4 +119,17 @@ OptimizeReport optimize_hexes(HexMesh& mesh, const std::vector<VertexRole>& role
                               const VertexProjector* projector, const std::vector<Mat3>& target,
                               const OptimizeOptions& options);
 
+/// The last polish of a mesh optimize_hexes has finished with: phase 3 alone, then joint
+/// max–min steps, hex by hex (the worst first, ties by id, one at a time: deterministic),
+/// of all the movable corners of each hex still below quality_goal: up the soft-min of the
+/// corner scaled Jacobians of the hexes around them, each corner in its constraint's
+/// tangent space, taken when their smallest value rises and no hex around falls below
+/// min(its own, the new smallest, quality_goal) nor inverts. Rounds until no hex rises or
+/// worst_iterations. Where the one-vertex steps stall because every corner's move alone
+/// lowers a neighbour, moving the corners together can still raise the hex. Never lowers
+/// the mesh's smallest scaled Jacobian. Reports min_sj_before / after, vertex_updates
+/// (steps tried: one per vertex or per hex) and vertex_moves.
+OptimizeReport polish_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& role,
+                                  const VertexProjector* projector, const OptimizeOptions& options);
+
 }  // namespace octometric::hexmesh

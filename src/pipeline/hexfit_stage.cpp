@@ -97,6 +97,8 @@ void HexFitStage::record(Summary& summary) const {
   summary.set("hexfit.inverted_before_optimisation", f.optimize.inverted_before);
   summary.set("hexfit.optimisation_converged", f.optimize.converged);
   summary.set("hexfit.vertex_updates", f.optimize.vertex_updates);
+  summary.set("hexfit.polish_min_scaled_jacobian_before", f.polish.min_sj_before);
+  summary.set("hexfit.polish_moves", f.polish.vertex_moves);
   summary.set("timing.hexfit_core_s", f.core_s);
   summary.set("timing.hexfit_buffer_s", f.buffer_s);
   summary.set("timing.hexfit_projection_s", f.projection_s);

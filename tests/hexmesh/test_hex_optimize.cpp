@@ -316,6 +316,39 @@ TEST_CASE("hex_optimize: 1 and 2 threads give bit-identical positions", "[hex_op
   CHECK(r1.vertex_moves == r2.vertex_moves);
 }
 
+TEST_CASE(
+    "hex_optimize: the last polish never lowers the worst hex, keeps to the surface, is "
+    "thread-independent",
+    "[hex_optimize]") {
+  auto run = [](int threads, OptimizeReport& optimised, OptimizeReport& polished) {
+    std::vector<VertexRole> role;
+    HexMesh m = sphere_grid(12, role);
+    perturb(m, role, 0.05, 3);
+    const Sphere sphere;
+    omp_set_num_threads(threads);
+    optimised = optimize_hexes(m, role, &sphere, {}, OptimizeOptions{});
+    polished = polish_worst_hexes(m, role, &sphere, OptimizeOptions{});
+    return m;
+  };
+  const int threads = omp_get_max_threads();
+  OptimizeReport o1, p1, o2, p2;
+  const HexMesh one = run(1, o1, p1);
+  const HexMesh two = run(2, o2, p2);
+  omp_set_num_threads(threads);
+  print("sphere 12^3, polished", p1);
+  CHECK(p1.min_sj_before == o1.min_sj_after);
+  const std::vector<double> sj = min_scaled_jacobians(one);
+  CHECK(*std::min_element(sj.begin(), sj.end()) == p1.min_sj_after);
+  // The worst hexes here sit at the cube's corners, which the sphere bounds (measured: 0.2503
+  // before and after); the polish must not lower them while it moves others.
+  CHECK(p1.min_sj_after >= p1.min_sj_before);
+  CHECK(p1.min_sj_before > 0.2);
+  CHECK(p1.vertex_moves > 0);
+  for (Index v = 0; v < one.vertices(); ++v)
+    if (one.on_box[size_t(v)] != 0) CHECK(std::abs(one.V.row(v).norm() - 1) < 1e-12);
+  CHECK(one.V == two.V);
+}
+
 TEST_CASE("hex_optimize: an inverted hex with all vertices fixed is reported", "[hex_optimize]") {
   HexMesh m = overlay_grid(cube(0, 1), 1);
   for (Index v = 0; v < 8; ++v) m.V(v, 2) = 1 - m.V(v, 2);  // mirrored: every corner −1

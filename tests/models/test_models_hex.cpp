@@ -92,6 +92,12 @@ TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted he
       REQUIRE(!sj.empty());
       const double worst = *std::min_element(sj.begin(), sj.end());
       CHECK(worst > 0);
+      // The last polish never lowers the worst hex; on the horse it lifts it (measured
+      // 0.136 -> 0.190 on 2026-12-25).
+      const auto& polish = run.hexfit->fit.polish;
+      CHECK(polish.min_sj_after >= polish.min_sj_before);
+      CHECK(polish.min_sj_after == worst);
+      if (name == "horse.off") CHECK(polish.min_sj_after > polish.min_sj_before + 0.03);
       ++fitted;
       WARN(name << ": " << sj.size() << " hexes, min scaled Jacobian " << worst << ", Hausdorff "
                 << run.hexfit->relative(run.hexfit->hausdorff.hausdorff) << ", " << watch.seconds()
