@@ -646,6 +646,20 @@ void check_inputs(const HexMesh& mesh, const std::vector<VertexRole>& role,
     throw BadOption("optimize_hexes: surface or curve vertices need a projector");
 }
 
+// The problem over `mesh` (its vertex-hex table `around`) with per-hex δ 0.
+Problem problem_of(HexMesh& mesh, const VertexHexes& around, const std::vector<VertexRole>& role,
+                   const VertexProjector* projector, const std::vector<Mat3>& target,
+                   const OptimizeOptions& options) {
+  return {mesh,
+          around,
+          role,
+          projector,
+          options,
+          target_inverses(mesh, target),
+          std::vector<double>(size_t(mesh.hexes()), 0.0),
+          movable_hexes(mesh, role)};
+}
+
 // The min and the mean over hexes of min_scaled_jacobian.
 std::array<double, 2> quality_summary(const HexMesh& mesh) {
   const std::vector<double> q = min_scaled_jacobians(mesh);
@@ -693,14 +707,7 @@ OptimizeReport optimize_hexes(HexMesh& mesh, const std::vector<VertexRole>& role
     return report;
   }
   const VertexHexes around = vertex_hexes(mesh);
-  Problem pb{mesh,
-             around,
-             role,
-             projector,
-             options,
-             target_inverses(mesh, target),
-             std::vector<double>(size_t(mesh.hexes()), 0.0),
-             movable_hexes(mesh, role)};
+  Problem pb = problem_of(mesh, around, role, projector, target, options);
   const Colouring colours = colour_vertices(mesh, around, role);
 
   std::vector<double> worst = worst_sample_dets(pb);
@@ -729,16 +736,12 @@ OptimizeReport polish_worst_hexes(HexMesh& mesh, const std::vector<VertexRole>& 
                                   const VertexProjector* projector,
                                   const OptimizeOptions& options) {
   Stopwatch clock;
+  options.validate();
+  check_inputs(mesh, role, projector, {});
   OptimizeReport report;
+  if (mesh.hexes() == 0) return report;
   const VertexHexes around = vertex_hexes(mesh);
-  Problem pb{mesh,
-             around,
-             role,
-             projector,
-             options,
-             target_inverses(mesh, {}),
-             std::vector<double>(size_t(mesh.hexes()), 0.0),
-             movable_hexes(mesh, role)};
+  Problem pb = problem_of(mesh, around, role, projector, {}, options);
   const Colouring colours = colour_vertices(mesh, around, role);
   report.min_sj_before = quality_summary(mesh)[0];
   raise_worst_hexes(pb, colours, report);

@@ -292,61 +292,46 @@ TEST_CASE("hex_optimize: vertices on a feature line stay on it", "[hex_optimize]
   }
 }
 
-TEST_CASE("hex_optimize: 1 and 2 threads give bit-identical positions", "[hex_optimize]") {
-  auto run = [](int threads, OptimizeReport& r) {
+TEST_CASE("hex_optimize: 1 and 2 threads give bit-identical positions; the last polish",
+          "[hex_optimize]") {
+  auto run = [](int threads, OptimizeReport& r, OptimizeReport& polished, Points& optimised) {
     std::vector<VertexRole> role;
     HexMesh m = sphere_grid(12, role);
     perturb(m, role, 0.05, 3);
     const Sphere sphere;
     omp_set_num_threads(threads);
     r = optimize_hexes(m, role, &sphere, {}, OptimizeOptions{});
-    return m.V;
-  };
-  const int threads = omp_get_max_threads();
-  OptimizeReport r1, r2;
-  const Points one = run(1, r1);
-  const Points two = run(2, r2);
-  omp_set_num_threads(threads);
-  print("sphere 12^3, 1 thread", r1);
-  print("sphere 12^3, 2 threads", r2);
-  CHECK(r1.inverted_after == 0);
-  CHECK(r1.min_sj_after > 0.15);  // measured 0.193
-  CHECK(one == two);
-  CHECK(r1.vertex_updates == r2.vertex_updates);
-  CHECK(r1.vertex_moves == r2.vertex_moves);
-}
-
-TEST_CASE(
-    "hex_optimize: the last polish never lowers the worst hex, keeps to the surface, is "
-    "thread-independent",
-    "[hex_optimize]") {
-  auto run = [](int threads, OptimizeReport& optimised, OptimizeReport& polished) {
-    std::vector<VertexRole> role;
-    HexMesh m = sphere_grid(12, role);
-    perturb(m, role, 0.05, 3);
-    const Sphere sphere;
-    omp_set_num_threads(threads);
-    optimised = optimize_hexes(m, role, &sphere, {}, OptimizeOptions{});
+    optimised = m.V;
     polished = polish_worst_hexes(m, role, &sphere, OptimizeOptions{});
     return m;
   };
   const int threads = omp_get_max_threads();
-  OptimizeReport o1, p1, o2, p2;
-  const HexMesh one = run(1, o1, p1);
-  const HexMesh two = run(2, o2, p2);
+  OptimizeReport r1, r2, p1, p2;
+  Points one, two;
+  const HexMesh polished_one = run(1, r1, p1, one);
+  const HexMesh polished_two = run(2, r2, p2, two);
   omp_set_num_threads(threads);
+  print("sphere 12^3, 1 thread", r1);
+  print("sphere 12^3, 2 threads", r2);
   print("sphere 12^3, polished", p1);
-  CHECK(p1.min_sj_before == o1.min_sj_after);
-  const std::vector<double> sj = min_scaled_jacobians(one);
+  CHECK(r1.inverted_after == 0);
+  CHECK(r1.min_sj_after > 0.2);  // measured 0.250
+  CHECK(one == two);
+  CHECK(r1.vertex_updates == r2.vertex_updates);
+  CHECK(r1.vertex_moves == r2.vertex_moves);
+  // The polish: the worst hexes here sit at the cube's corners, which the sphere bounds
+  // (measured 0.2503 before and after); it must not lower them while it moves others, and
+  // it keeps to the sphere and to the thread count's independence.
+  CHECK(p1.min_sj_before == r1.min_sj_after);
+  const std::vector<double> sj = min_scaled_jacobians(polished_one);
   CHECK(*std::min_element(sj.begin(), sj.end()) == p1.min_sj_after);
-  // The worst hexes here sit at the cube's corners, which the sphere bounds (measured: 0.2503
-  // before and after); the polish must not lower them while it moves others.
   CHECK(p1.min_sj_after >= p1.min_sj_before);
-  CHECK(p1.min_sj_before > 0.2);
   CHECK(p1.vertex_moves > 0);
-  for (Index v = 0; v < one.vertices(); ++v)
-    if (one.on_box[size_t(v)] != 0) CHECK(std::abs(one.V.row(v).norm() - 1) < 1e-12);
-  CHECK(one.V == two.V);
+  CHECK(polished_one.V != one);
+  for (Index v = 0; v < polished_one.vertices(); ++v)
+    if (polished_one.on_box[size_t(v)] != 0)
+      CHECK(std::abs(polished_one.V.row(v).norm() - 1) < 1e-12);
+  CHECK(polished_one.V == polished_two.V);
 }
 
 TEST_CASE("hex_optimize: an inverted hex with all vertices fixed is reported", "[hex_optimize]") {
