@@ -14,4 +14,5 @@ cmake -S "$root" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 cmake --build "$asan" -j "$jobs" --target test_surface test_io test_apps octometric
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$root/tools/lsan.supp" \
   UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$asan" -L "surface|io|apps" -E "shipped case" --output-on-failure -j "$jobs"
+  ctest --test-dir "$asan" -L "surface|io|apps" -LE nightly -E "shipped case" --output-on-failure \
+    -j "$jobs"
