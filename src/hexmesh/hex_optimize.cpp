@@ -240,22 +240,33 @@ double corner_scaled_jacobian(const HexPoints& x, int c) {
   return a.determinant();
 }
 
+// Scaled Jacobians q added one at a time: their minimum, and their soft-min
+// −log(Σ e^(−β(q − shift)))/β + shift (shift near the minimum keeps the sum finite).
+class SoftMin {
+ public:
+  explicit SoftMin(double shift) : shift_(shift) {}
+  void add(double q) {
+    worst_ = std::min(worst_, q);
+    sum_ += std::exp(-kSoftMinBeta * (q - shift_));
+  }
+  std::array<double, 2> result() const { return {worst_, shift_ - std::log(sum_) / kSoftMinBeta}; }
+
+ private:
+  double shift_, worst_ = kInf, sum_ = 0;
+};
+
 // The scaled Jacobians of the corners v moves (itself and its edge neighbours in each of
-// its hexes), v at p: their minimum, and their soft-min −log(Σ e^(−β(q − m)))/β + m.
+// its hexes), v at p: their minimum and soft-min (SoftMin).
 std::array<double, 2> local_scaled_jacobians(const Problem& pb, Index v, const Vec3& p,
                                              double shift) {
-  double worst = kInf, sum = 0;
+  SoftMin q(shift);
   for (const Index h : pb.around.around(v)) {
     const int k = local_corner(pb.mesh, h, v);
     const HexPoints x = hex_points(pb.mesh, h, k, p);
-    for (const int s : samples_moved_by(k)) {
-      if (s == kCentre) continue;
-      const double q = corner_scaled_jacobian(x, s);
-      worst = std::min(worst, q);
-      sum += std::exp(-kSoftMinBeta * (q - shift));
-    }
+    for (const int s : samples_moved_by(k))
+      if (s != kCentre) q.add(corner_scaled_jacobian(x, s));
   }
-  return {worst, shift - std::log(sum) / kSoftMinBeta};
+  return q.result();
 }
 
 // The smallest corner scaled Jacobian of a hex.
@@ -504,20 +515,16 @@ std::vector<Index> hexes_around(const Problem& pb, const std::vector<Index>& mov
   return hexes;
 }
 
-// The corner scaled Jacobians of `hexes` at the mesh's positions: their minimum and their
-// soft-min −log(Σ e^(−β(q − shift)))/β + shift.
+// The corner scaled Jacobians of `hexes` at the mesh's positions: their minimum and
+// soft-min (SoftMin).
 std::array<double, 2> hexes_scaled_jacobians(const Problem& pb, const std::vector<Index>& hexes,
                                              double shift) {
-  double worst = kInf, sum = 0;
+  SoftMin q(shift);
   for (const Index g : hexes) {
     const HexPoints x = hex_points(pb.mesh, g, -1, Vec3::Zero());
-    for (int c = 0; c < 8; ++c) {
-      const double q = corner_scaled_jacobian(x, c);
-      worst = std::min(worst, q);
-      sum += std::exp(-kSoftMinBeta * (q - shift));
-    }
+    for (int c = 0; c < 8; ++c) q.add(corner_scaled_jacobian(x, c));
   }
-  return {worst, shift - std::log(sum) / kSoftMinBeta};
+  return q.result();
 }
 
 // One joint max–min step of the movable corners of hex h (phase 3, after the single-vertex

@@ -44,7 +44,7 @@ const nlohmann::json* find_dotted(const nlohmann::json& j, const std::string& ke
 
 using octometric::Vec3;
 
-// The hexes of `grid` met along the segment p ± half n (sampled at 2,000 points), in order.
+// The cells `locator` finds along the segment p ± half n (2,001 samples), in order, once each.
 std::vector<vtkIdType> hexes_along(vtkCellLocator* locator, const Vec3& p, const Vec3& n,
                                    double half) {
   std::vector<vtkIdType> met;
