@@ -69,6 +69,10 @@ void add_hex_relocation_options(po::options_description& d, hexmesh::Options& o)
   d.add_options()("hex.quality-floor", value_of(o.quality_floor),
                   "picard: no step takes a hex's smallest scaled Jacobian below this (or below "
                   "its value before the step, if lower; 0: only no hex folds), in [0, 1)");
+  d.add_options()("hex.fold-guard", flag_of(o.fold_guard),
+                  "picard: cut the steps that would fold a hex or take it below "
+                  "hex.quality-floor, and even the springs there (false: Eq. 5's own "
+                  "iteration, folds only counted)");
   d.add_options()("hex.multigrid", flag_of(o.multigrid),
                   "picard on the overlay grid: precondition its linear systems by a multigrid "
                   "cycle on the grid's lattice (false: by their diagonal)");

@@ -100,6 +100,11 @@ struct Options {
   /// Picard: no step takes a hex's smallest scaled Jacobian below min(this, its value
   /// before the step) (0: only no hex folds), in [0, 1).
   double quality_floor = 0.1;
+  /// Picard: cut the steps that would fold a hex (or take it below quality_floor) and
+  /// even the springs there (spring_blend.hpp); false: every step whole, the iteration of
+  /// Eq. 5 itself (converges on grids finer than the field asks, where the cut steps
+  /// stall; folds are not prevented, only counted at the end).
+  bool fold_guard = true;
   /// Picard on the overlay grid: the frozen systems preconditioned by a multigrid V-cycle
   /// on the lattice (lattice_multigrid.hpp); false, or any other mesh: the diagonal.
   bool multigrid = true;

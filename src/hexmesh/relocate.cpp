@@ -110,7 +110,7 @@ Springs springs_of(const HexMesh& mesh, const metric::MetricField& field, const 
   s.M.resize(size_t(nv));
   s.leaf_hint.assign(size_t(nv), -1);
   s.stiffness.resize(size_t(s.edges.rows()));
-  if (options.solver == Solver::picard) s.vertex_hexes = vertex_hexes(mesh);
+  if (options.solver == Solver::picard && options.fold_guard) s.vertex_hexes = vertex_hexes(mesh);
   return s;
 }
 
@@ -254,6 +254,16 @@ void update_around(const HexMesh& mesh, const VertexHexes& vh,
     after[size_t(hexes[size_t(i)])] = min_scaled_jacobian(mesh, hexes[size_t(i)]);
 }
 
+// The step x_i ← x_i + d_i for every vertex (hex.fold-guard false); recorded in `state`.
+// Returns 0: no vertex is held.
+Index whole_step(Springs& s, const std::vector<Vec3>& d, PicardState& state) {
+  for (size_t i = 0; i < s.x.size(); ++i) {
+    s.x[i] += d[i];
+    state.last_step[i] = d[i];
+  }
+  return 0;
+}
+
 // The step x_i ← x_i + t_i d_i with t_i = 1, halved on the vertices of every hex it would
 // fold or take below options.quality_floor (mark_folded), kMaxHalvings times, then 0 there
 // (a hex whose corners do not move is as good as before): local, so one hard place does
@@ -264,6 +274,7 @@ void update_around(const HexMesh& mesh, const VertexHexes& vh,
 // vertices held in place.
 Index fold_free_step(Springs& s, HexMesh& mesh, const std::vector<Vec3>& d, PicardState& state,
                      RelocationReport& report) {
+  if (!s.options.fold_guard) return whole_step(s, d, state);
   if (state.quality.empty()) {
     put_positions(s.x, mesh);
     state.quality = min_scaled_jacobians(mesh);

@@ -11,7 +11,8 @@
 //    weighted-Laplacian systems exactly (hexmesh/frozen_springs.hpp: one per axis, by
 //    conjugate gradients), step each vertex towards that solution by its own factor
 //    (halved when its displacement turns back: a vertex on a kink of the metric is
-//    bisected onto it) and only as far as no hex that was valid folds; repeat until no
+//    bisected onto it) and only as far as no hex that was valid folds (options.fold_guard;
+//    off, every step is taken whole: Eq. 5's own iteration); repeat until no
 //    vertex's step exceeds the tolerance. Tens to a hundred solves where Jacobi needs
 //    thousands of sweeps (doc/hexmesh.md, "Solving Eq. 5").
 //    On the overlay grid (a lattice) it starts from the equilibrium of the lattice with

@@ -222,6 +222,7 @@ void HexStage::record(Summary& summary) const {
   summary.set("hex.levels", o.levels);
   summary.set("hex.multigrid", o.multigrid);
   summary.set("hex.quality_floor", o.quality_floor);
+  summary.set("hex.fold_guard", o.fold_guard);
   record_relocation(summary, relocation);
   record_budget(summary, budget, o.target_elements, after.hexes);
   summary.set("timing.hex_grid_s", grid_s);

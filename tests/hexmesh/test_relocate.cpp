@@ -401,6 +401,57 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("hexmesh: relocate — without the fold guard Picard iterates Eq. 5 itself") {
+  // The tilted thin slab below (sizes 0.001 across): the guard cuts steps there and evens
+  // the springs, so its end point is not Eq. 5's equilibrium. Without the guard no step
+  // is cut and no spring evened, and the positions come nearer Eq. 5's equilibrium (they
+  // do not settle on it in 300 solves: vertices rock across the slab's jumps of 500x).
+  const auto slab = field_of(5, [](const Vec3& c) {
+    const Vec3 n = Vec3(1, 0.7, 0.4).normalized();
+    if (std::abs((c - Vec3(0.5, 0.5, 0.5)).dot(n)) > 0.03)
+      return Metric::from_sizes(Mat3::Identity(), 0.5, 0.5, 0.5);
+    Mat3 R;
+    R.col(0) = n;
+    R.col(1) = n.unitOrthogonal();
+    R.col(2) = n.cross(Vec3(R.col(1)));
+    return Metric::from_sizes(R, 0.001, 0.2, 0.2);
+  });
+  Options o;
+  o.max_iterations = 300;
+  o.quality_floor = 0;
+  HexMesh guarded = overlay_grid(unit_box(), 10), whole = guarded;
+  const RelocationReport g = relocate(guarded, slab, o);
+  o.fold_guard = false;
+  const RelocationReport w = relocate(whole, slab, o);
+  INFO("guarded: " << g.iterations << " solves, " << g.blended_vertices
+                   << " evened, Eq. 5 residual " << g.equilibrium_residual
+                   << "; whole steps: " << w.iterations << " solves, residual "
+                   << w.equilibrium_residual << ", last step " << w.max_relative_move);
+  CHECK(g.converged);
+  CHECK(g.step_halvings > 0);
+  CHECK(g.blended_vertices > 0);
+  CHECK(w.step_halvings == 0);
+  CHECK(w.held_vertices == 0);
+  CHECK(w.blended_vertices == 0);
+  CHECK(w.equilibrium_residual < 0.75 * g.equilibrium_residual);
+  CHECK(on_their_faces(whole));
+  // Where the guard cuts nothing (the graded plane) both give the same positions, bit for bit.
+  const Index n = 10;
+  const auto plane = graded_field(n);
+  HexMesh a = overlay_grid(unit_box(), n), b = a;
+  Options p;
+  p.tolerance = 1e-7;
+  p.max_iterations = 2000;
+  const RelocationReport ra = relocate(a, plane, p);
+  p.fold_guard = false;
+  const RelocationReport rb = relocate(b, plane, p);
+  CHECK(ra.step_halvings == 0);
+  CHECK(ra.converged);
+  CHECK(rb.converged);
+  CHECK(ra.iterations == rb.iterations);
+  CHECK(a.V == b.V);
+}
+
 TEST_CASE("hexmesh: relocate — Picard keeps every hex above hex.quality-floor") {
   // A thin slab tilted against the grid, sizes 0.001 across and 0.2 along in a background
   // of 0.5: without a floor the equilibrium shears hexes to a scaled Jacobian below 0.3.

@@ -15,6 +15,7 @@
 //             [--solvers picard,jacobi] [--relax W] [--tolerance T]
 //             [--length-intervals K] [--interpolation cell|log-euclidean] [--margin M]
 //             [--levels K] [--multigrid true|false] [--quality-floor Q]
+//             [--fold-guard true|false]
 //             [--gradation G (the case's metric.gradation)]
 //             [--quick] [--out FILE (bench_hex.json)]
 // (the --relax ... --multigrid values default to hexmesh::Options')
@@ -314,6 +315,8 @@ int main(int argc, char** argv) {
       settings.hex.levels = std::stoi(value);
     } else if (key == "--quality-floor") {
       settings.hex.quality_floor = std::stod(value);
+    } else if (key == "--fold-guard") {
+      settings.hex.fold_guard = value == "true" || value == "1";
     } else if (key == "--multigrid") {
       settings.hex.multigrid = value == "true" || value == "1";
     } else if (key == "--margin") {
@@ -357,6 +360,7 @@ int main(int argc, char** argv) {
                            {"margin", settings.hex.margin},
                            {"levels", settings.hex.levels},
                            {"multigrid", settings.hex.multigrid},
+                           {"fold_guard", settings.hex.fold_guard},
                            {"quality_floor", settings.hex.quality_floor}};
   report["hardware_threads"] = int(sysconf(_SC_NPROCESSORS_ONLN));
   try {
