@@ -15,6 +15,11 @@ void add_hex_grid_options(po::options_description& d, hexmesh::Options& o) {
                   "lines through the solid's box");
   d.add_options()("hex.grid-quantile", value_of(o.grid_quantile),
                   "quantile of the lines' metric lengths for hex.grid-from-field, in (0, 1]");
+  d.add_options()(
+      "hex.axis-passes", value_of(o.axis_passes),
+      "with the grid sized by the field (ignored otherwise): relocate, re-size each axis from its "
+      "relocated inside edges (about 5% of them above sqrt 2) and start again, this "
+      "many times (0: off), in [0, 4]");
   d.add_options()("hex.target-elements", value_of(o.target_elements),
                   "about N hexes inside the solid (0: off): the field is scaled (M <- s^2 M) to "
                   "predict N and the grid it sizes is corrected to N; acts through the "

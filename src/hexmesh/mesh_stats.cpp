@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -139,6 +141,28 @@ MeshStats mesh_stats(const HexMesh& mesh, std::span<const std::uint8_t> keep,
   const VertexMetrics vm = vertex_metrics(mesh, edges, *field, how);
   length_stats(edge_lengths(edges, vm, *field, how, length_intervals), s);
   return s;
+}
+
+std::array<std::vector<double>, 3> lattice_axis_lengths(
+    const HexMesh& mesh, const std::array<Index, 3>& cells, std::span<const std::uint8_t> keep,
+    const metric::MetricField& field, metric::Interpolation how, int length_intervals) {
+  OM_ASSERT(keep.size() == size_t(mesh.hexes()),
+            "lattice_axis_lengths: the subset must have one flag per hex");
+  std::array<std::vector<double>, 3> out;
+  const Index count = Index(std::count_if(keep.begin(), keep.end(), [](auto k) { return k; }));
+  if (count == 0) return out;
+  const Edges edges = subset_edges(mesh, keep, count);
+  const std::vector<double> length =
+      edge_lengths(edges, vertex_metrics(mesh, edges, field, how), field, how, length_intervals);
+  const std::int64_t step_y = std::int64_t(cells[0]) + 1;
+  const std::int64_t step_z = step_y * (std::int64_t(cells[1]) + 1);
+  for (std::ptrdiff_t e = 0; e < edges.rows(); ++e) {
+    const std::int64_t d = std::abs(std::int64_t(edges(e, 1)) - std::int64_t(edges(e, 0)));
+    OM_ASSERT(d == 1 || d == step_y || d == step_z,
+              "lattice_axis_lengths: the mesh is not the lattice of these cells");
+    out[d == 1 ? 0 : d == step_y ? 1 : 2].push_back(length[size_t(e)]);
+  }
+  return out;
 }
 
 }  // namespace octometric::hexmesh

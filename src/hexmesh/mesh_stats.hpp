@@ -2,8 +2,10 @@
 // Figures of an overlay hex mesh for summary.json and the tests (doc/design.md §8):
 // element quality (scaled Jacobian, hexmesh/quality.hpp) and metric edge lengths
 // (Tchon Eq. 6, trapezoidal rule) over a subset of the hexes, typically the inside ones.
+#include <array>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "hexmesh/hex_mesh.hpp"
 #include "metric/field.hpp"
@@ -31,5 +33,13 @@ MeshStats mesh_stats(const HexMesh& mesh, std::span<const std::uint8_t> keep = {
                      const metric::MetricField* field = nullptr,
                      metric::Interpolation how = metric::Interpolation::log_euclidean,
                      int length_intervals = 1);
+
+/// The metric lengths of the edges of the hexes h with keep[h] != 0 (as mesh_stats), per
+/// axis of the lattice `cells` the mesh is (overlay_grid's vertex numbering: an edge is
+/// along x, y or z as its vertex ids differ by 1, nx + 1 or (nx + 1)(ny + 1)).
+std::array<std::vector<double>, 3> lattice_axis_lengths(
+    const HexMesh& mesh, const std::array<Index, 3>& cells, std::span<const std::uint8_t> keep,
+    const metric::MetricField& field,
+    metric::Interpolation how = metric::Interpolation::log_euclidean, int length_intervals = 1);
 
 }  // namespace octometric::hexmesh

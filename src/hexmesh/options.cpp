@@ -55,6 +55,7 @@ void Options::validate() const {
     throw BadOption("--hex.grid-from-field: not with --hex.refine " + std::to_string(refine) +
                     " (the refinement starts from --hex.coarse-grid)");
   if (!(grid_quantile > 0 && grid_quantile <= 1)) bad("grid-quantile", grid_quantile, "in (0, 1]");
+  if (!(axis_passes >= 0 && axis_passes <= 4)) bad("axis-passes", axis_passes, "in [0, 4]");
   if (target_elements < 0) bad("target-elements", target_elements, "0 (off) or >= 1");
   if (target_elements > 0 && grid > 0 && refine == 0)
     throw BadOption("--hex.target-elements: not with a fixed --hex.grid " + std::to_string(grid) +

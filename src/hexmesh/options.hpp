@@ -52,6 +52,13 @@ struct Options {
   /// Quantile of the lines' metric lengths, in (0, 1]: 1 sizes the grid for the densest
   /// line.
   double grid_quantile = 0.9;
+  /// With the grid sized by the field (ignored otherwise): this many times, relocate the
+  /// grid, re-size each axis from its relocated inside edges (resized_axes,
+  /// overlay_grid.hpp: about 5 % of them above √2) and start again from the uniform grid
+  /// with those cells (0: off; the passes stop early once the cells stay the same). The
+  /// field's quantile is per line, blind to where relocation gathers the vertices; one
+  /// pass corrects it per axis (doc/hexmesh.md). In [0, 4].
+  int axis_passes = 0;
   /// N of the starting grid when refining (refine > 0) with grid = 0 (the paper's
   /// dinosaur: 5 × 5 × 5, refined, diced, relocated).
   Index coarse_grid = 5;

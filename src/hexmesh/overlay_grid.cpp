@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,23 @@ std::array<double, 3> grid_line_lengths(const metric::MetricField& field, const 
     std::vector<double> length = line_lengths(field, solid, a, lines);
     std::sort(length.begin(), length.end());
     out[size_t(a)] = length[std::min(length.size() - 1, size_t(quantile * double(length.size())))];
+  }
+  return out;
+}
+
+std::array<Index, 3> resized_axes(const std::array<Index, 3>& cells,
+                                  const std::array<std::vector<double>, 3>& lengths,
+                                  double margin_cells, Index max_cells) {
+  const Index low = Index(std::ceil(2 * margin_cells)) + 2;
+  std::array<Index, 3> out = cells;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> l = lengths[size_t(a)];
+    if (l.empty()) continue;
+    const size_t k = std::min(l.size() - 1, size_t(kAxisLengthQuantile * double(l.size())));
+    std::nth_element(l.begin(), l.begin() + std::ptrdiff_t(k), l.end());
+    const double span = double(cells[size_t(a)]) - 2 * margin_cells;
+    const double n = std::round(span * l[k] / std::numbers::sqrt2) + 2 * margin_cells;
+    out[size_t(a)] = Index(std::clamp(n, double(low), double(std::max(low, max_cells))));
   }
   return out;
 }

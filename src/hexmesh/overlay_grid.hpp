@@ -2,6 +2,7 @@
 // The Cartesian overlay grid of Tchon §5 (100 × 100 × 100 hexes over the water jacket's
 // bounding box), the starting mesh of the relocation.
 #include <array>
+#include <vector>
 
 #include "hexmesh/hex_mesh.hpp"
 #include "metric/field.hpp"
@@ -36,6 +37,19 @@ Box3 padded_box(const Box3& solid, const std::array<Index, 3>& n, double margin_
 std::array<Index, 3> grid_cells_from_field(const metric::MetricField& field, const Box3& solid,
                                            double quantile, double margin_cells, Index max_cells,
                                            Index lines = 64);
+
+/// The quantile of its edges' metric lengths that resized_axes brings to √2 on each axis.
+inline constexpr double kAxisLengthQuantile = 0.95;
+
+/// Cells per axis re-sized from a relocated grid's edges: along each axis a with edges
+/// in `lengths[a]` (the metric lengths of the inside hexes' edges along a), the solid's
+/// span gets (cells_a − 2·margin_cells) × q_a / √2 cells, q_a the kAxisLengthQuantile of
+/// those lengths, so that about 5 % of them come out above √2 if the edges scale with the
+/// spacing; an axis without edges keeps its cells. Rounded, clamped as
+/// grid_cells_from_field.
+std::array<Index, 3> resized_axes(const std::array<Index, 3>& cells,
+                                  const std::array<std::vector<double>, 3>& lengths,
+                                  double margin_cells, Index max_cells);
 
 /// The quantile of the lines' metric lengths along each axis that grid_cells_from_field
 /// rounds up (before the margin and the clamp). Throws as grid_cells_from_field.

@@ -29,7 +29,35 @@ void make_grid(HexStage& stage, const metric::MetricField& field, const Box3& so
   stage.mesh = hexmesh::overlay_grid(hexmesh::padded_box(solid, c, o.margin), c[0], c[1], c[2]);
   stage.grid_vertices = stage.mesh.vertices();
   stage.grid_hexes = stage.mesh.hexes();
-  stage.grid_s = watch.seconds();
+  stage.grid_s += watch.seconds();
+}
+
+// hex.axis-passes: relocate a copy of the grid, re-size each axis from its relocated
+// inside edges (hexmesh::resized_axes), a new uniform grid with those cells; until the
+// cells stay the same. stage.mesh stays a uniform grid; each pass's cells in
+// stage.axis_cells (the field's first).
+void resize_axes(HexStage& stage, const metric::MetricField& field, const spatial::TriangleBVH& bvh,
+                 const Box3& solid) {
+  const hexmesh::Options& o = stage.options;
+  const Stopwatch watch;
+  stage.axis_cells = {stage.cells};
+  for (int pass = 0; pass < o.axis_passes; ++pass) {
+    hexmesh::HexMesh relocated = stage.mesh;
+    hexmesh::relocate(relocated, field, o);
+    const hexmesh::InteriorHexes inside = hexmesh::interior_hexes(relocated, bvh, o.inside);
+    const auto lengths = hexmesh::lattice_axis_lengths(relocated, stage.cells, inside.inside, field,
+                                                       o.interpolation, o.length_intervals);
+    const std::array<Index, 3> cells =
+        hexmesh::resized_axes(stage.cells, lengths, o.margin, hexmesh::kMaxGrid);
+    if (cells == stage.cells) break;
+    stage.cells = cells;
+    stage.axis_cells.push_back(cells);
+    const auto& c = stage.cells;
+    stage.mesh = hexmesh::overlay_grid(hexmesh::padded_box(solid, c, o.margin), c[0], c[1], c[2]);
+    stage.grid_vertices = stage.mesh.vertices();
+    stage.grid_hexes = stage.mesh.hexes();
+  }
+  stage.axis_s = watch.seconds();
 }
 
 // Which hexes are inside, and their statistics (before relocation: also the submesh).
@@ -175,6 +203,8 @@ HexStage run_hex_stage(const metric::MetricField& field, const spatial::Triangle
   stage.options = options.hex;
   stage.budget = budget;
   make_grid(stage, field, solid);
+  if (stage.options.axis_passes > 0 && stage.options.grid_sized_by_field())
+    resize_axes(stage, field, bvh, solid);
   if (stage.options.refine > 0) {
     const Stopwatch clock;
     hexmesh::refine_to_metric(stage.mesh, field, stage.options, stage.refinement);
@@ -222,6 +252,13 @@ void HexStage::record(Summary& summary) const {
   summary.set("hex.levels", o.levels);
   summary.set("hex.multigrid", o.multigrid);
   summary.set("hex.quality_floor", o.quality_floor);
+  summary.set("hex.axis_passes", o.axis_passes);
+  if (!axis_cells.empty()) {
+    nlohmann::json passes = nlohmann::json::array();
+    for (const auto& c : axis_cells) passes.push_back({c[0], c[1], c[2]});
+    summary.set("hex.axis_cells", passes);
+    summary.set("timing.hex_axis_s", axis_s);
+  }
   summary.set("hex.fold_guard", o.fold_guard);
   record_relocation(summary, relocation);
   record_budget(summary, budget, o.target_elements, after.hexes);
@@ -237,6 +274,13 @@ void HexStage::record(Summary& summary) const {
 
 void HexStage::log() const {
   const auto& rel = relocation;
+  if (axis_cells.size() > 1) {
+    std::string text = "cells per axis re-sized from the relocated edges:";
+    for (size_t p = 0; p < axis_cells.size(); ++p)
+      text += (p ? " -> " : " ") + std::to_string(axis_cells[p][0]) + "x" +
+              std::to_string(axis_cells[p][1]) + "x" + std::to_string(axis_cells[p][2]);
+    log_line("hex", text);
+  }
   log_line("hex", std::to_string(mesh.hexes()) + " hexes, " + std::to_string(after.hexes) +
                       " inside (" + std::to_string(before.hexes) + " before relocation" +
                       budget_text(budget, options.target_elements, after.hexes) + "), " +

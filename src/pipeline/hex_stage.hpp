@@ -33,18 +33,20 @@ struct HexBudget {
 };
 
 struct HexStage {
-  hexmesh::HexMesh mesh;                    ///< refined (if asked) and relocated
-  hexmesh::InteriorHexes inside;            ///< of `mesh`
-  std::vector<double> scaled_jacobian;      ///< #H: each hex's smallest corner value
-  hexmesh::RefineReport refinement;         ///< empty unless options.refine > 0
-  hexmesh::RelocationReport relocation;     ///< history included
-  hexmesh::MeshStats before, after;         ///< over the inside hexes, before / after relocation
-  hexmesh::HexSubmesh interior_before;      ///< the hexes inside before relocation, unrelocated
-  hexmesh::Options options;                 ///< as run, recorded with the figures
-  HexBudget budget;                         ///< N*, and the scale for hex.target-elements
-  std::array<Index, 3> cells{0, 0, 0};      ///< grid cells per axis before refinement
+  hexmesh::HexMesh mesh;                 ///< refined (if asked) and relocated
+  hexmesh::InteriorHexes inside;         ///< of `mesh`
+  std::vector<double> scaled_jacobian;   ///< #H: each hex's smallest corner value
+  hexmesh::RefineReport refinement;      ///< empty unless options.refine > 0
+  hexmesh::RelocationReport relocation;  ///< history included
+  hexmesh::MeshStats before, after;      ///< over the inside hexes, before / after relocation
+  hexmesh::HexSubmesh interior_before;   ///< the hexes inside before relocation, unrelocated
+  hexmesh::Options options;              ///< as run, recorded with the figures
+  HexBudget budget;                      ///< N*, and the scale for hex.target-elements
+  std::array<Index, 3> cells{0, 0, 0};   ///< grid cells per axis before refinement
+  /// hex.axis-passes: the cells of each pass, the field's first (empty when off)
+  std::vector<std::array<Index, 3>> axis_cells;
   Index grid_vertices = 0, grid_hexes = 0;  ///< of the grid before refinement
-  double grid_s = 0, refine_s = 0, inside_s = 0, stats_s = 0, seconds = 0;
+  double grid_s = 0, axis_s = 0, refine_s = 0, inside_s = 0, stats_s = 0, seconds = 0;
   double peak_rss_mb = 0;  ///< at the end of the stage
 
   void record(Summary& summary) const;

@@ -193,6 +193,40 @@ TEST_CASE("wj-narrow's body-fitted mesh keeps its channels thin", "[.nightly]") 
   CHECK(check_channels(dir / "truth.json", out / "run" / "hex_mesh.vtu") == 6);
 }
 
+// hex.axis-passes 1 on the two faster water jackets: the field's grid over-resolves z
+// (57 % and 82 % of the inside edges along z short after relocation, 1 % or less long),
+// one pass re-sizes the axes from the relocated edges. Measured (2026-12-25): wj-wide
+// 38x29x21 -> 37x28x16, in range 70.7 -> 82.3 %, long 2.9 -> 5.6 %, inside 1.87 -> 1.21
+// N*; wj-medium 46x31x33 -> 51x31x21, 59.4 -> 71.5 %, 5.7 -> 6.9 %, 2.16 -> 1.39 N*.
+TEST_CASE("one axis pass re-sizes the water jackets' grids towards the metric") {
+  struct Expect {
+    const char* name;
+    double in_range, long_at_most, inside_to_predicted_below;
+  };
+  for (const Expect e :
+       {Expect{"wj-wide", 0.80, 0.07, 1.4}, Expect{"wj-medium", 0.69, 0.085, 1.6}}) {
+    const auto dir = kCases / e.name;
+    TempDir out("axes");
+    const auto r =
+        run_cli("run " + quote(dir / "input.stl") + " --config " + quote(dir / "case.ini") +
+                " --out " + quote(out / "run") + " --quiet --hex.fit false --hex.axis-passes 1");
+    INFO(e.name << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    std::ifstream summary_in(out / "run" / "summary.json");
+    const auto hex = nlohmann::json::parse(summary_in).at("hex");
+    INFO(hex.dump());
+    const auto cells = hex.at("axis_cells");
+    REQUIRE(cells.size() == 2);
+    CHECK(cells[1][2].get<long>() < cells[0][2].get<long>());
+    CHECK(hex.at("grid_cells") == cells[1]);
+    CHECK(hex.at("converged").get<bool>());
+    CHECK(hex.at("inverted_inside").get<long>() == 0);
+    CHECK(hex.at("metric_length_in_range").get<double>() >= e.in_range);
+    CHECK(hex.at("metric_length_long").get<double>() <= e.long_at_most);
+    CHECK(hex.at("inside_to_predicted").get<double>() < e.inside_to_predicted_below);
+  }
+}
+
 TEST_CASE("every shipped case with an expected.json has its test") {
   int cases = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kCases)) {

@@ -313,6 +313,39 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("overlay_grid: the axes re-sized from a relocated grid's edge lengths") {
+  // A grid of 4 x 5 x 6 cells over the unit cube, sizes 0.1, 0.2, 0.5 along x, y, z:
+  // every edge along x has metric length 0.25 / 0.1, along y 0.2 / 0.2, along z
+  // (1/6) / 0.5, and each axis holds its own count of the lattice's edges.
+  const HexMesh grid = overlay_grid(unit_box(), 4, 5, 6);
+  const Metric m = Metric::from_sizes(Mat3::Identity(), 0.1, 0.2, 0.5);
+  const auto field = field_of(4, [&](const Vec3&) { return m; });
+  const std::vector<std::uint8_t> all(size_t(grid.hexes()), 1);
+  const auto lengths = lattice_axis_lengths(grid, {4, 5, 6}, all, field);
+  CHECK(lengths[0].size() == 4 * 6 * 7);
+  CHECK(lengths[1].size() == 5 * 5 * 7);
+  CHECK(lengths[2].size() == 6 * 5 * 6);
+  const double expected[3] = {2.5, 1.0, 1.0 / 3};
+  for (int a = 0; a < 3; ++a)
+    for (const double l : lengths[size_t(a)])
+      CHECK(std::abs(l - expected[a]) <= 1e-9 * expected[a]);
+  // The solid's span (cells − 2 × margin) × q95 / √2, q95 the 0.95 quantile of the lengths.
+  CHECK(resized_axes({22, 22, 22}, {lengths[0], lengths[1], lengths[2]}, 1, kMaxGrid) ==
+        std::array<Index, 3>{Index(std::lround(20 * 2.5 / std::sqrt(2.0))) + 2,
+                             Index(std::lround(20 / std::sqrt(2.0))) + 2,
+                             Index(std::lround(20 / 3.0 / std::sqrt(2.0))) + 2});
+  // 96 edges of length √2 and 4 of 10 (4 % long): unchanged; an axis without edges too.
+  std::vector<double> mostly(96, std::sqrt(2.0));
+  mostly.insert(mostly.end(), 4, 10.0);
+  CHECK(resized_axes({12, 30, 7}, {mostly, {}, mostly}, 1, kMaxGrid) ==
+        std::array<Index, 3>{12, 30, 7});
+  // Clamped to [2 × margin + 2, max_cells].
+  const std::vector<double> tiny(10, 0.01), huge(10, 100.0);
+  CHECK(resized_axes({12, 12, 12}, {tiny, huge, {}}, 1, 50) == std::array<Index, 3>{4, 50, 12});
+  // Not the lattice of these cells: refused.
+  CHECK_THROWS_AS(lattice_axis_lengths(grid, {5, 5, 5}, all, field), InternalError);
+}
+
 TEST_CASE("overlay_grid: cells per axis from the field's line metric lengths") {
   // Sizes 1/10, 1/20, 1/40 along x, y, z over the unit cube: every line has metric length
   // 10, 20, 40 along its axis, so any quantile gives those counts plus the margin.
