@@ -16,20 +16,25 @@
 namespace octometric::pipeline {
 namespace {
 
+// stage.mesh the uniform grid of `cells` over `solid` padded by the margin.
+void set_grid(HexStage& stage, const Box3& solid, const std::array<Index, 3>& cells) {
+  stage.cells = cells;
+  stage.mesh = hexmesh::overlay_grid(hexmesh::padded_box(solid, cells, stage.options.margin),
+                                     cells[0], cells[1], cells[2]);
+  stage.grid_vertices = stage.mesh.vertices();
+  stage.grid_hexes = stage.mesh.hexes();
+}
+
 // The grid before refinement: N³, or the cells per axis the field asks for.
 void make_grid(HexStage& stage, const metric::MetricField& field, const Box3& solid) {
   const hexmesh::Options& o = stage.options;
   const Stopwatch watch;
   const Index n = o.grid_cells();
-  stage.cells = {n, n, n};
-  if (o.grid_sized_by_field())
-    stage.cells =
-        hexmesh::grid_cells_from_field(field, solid, o.grid_quantile, o.margin, hexmesh::kMaxGrid);
-  const auto& c = stage.cells;
-  stage.mesh = hexmesh::overlay_grid(hexmesh::padded_box(solid, c, o.margin), c[0], c[1], c[2]);
-  stage.grid_vertices = stage.mesh.vertices();
-  stage.grid_hexes = stage.mesh.hexes();
-  stage.grid_s += watch.seconds();
+  set_grid(stage, solid,
+           o.grid_sized_by_field() ? hexmesh::grid_cells_from_field(field, solid, o.grid_quantile,
+                                                                    o.margin, hexmesh::kMaxGrid)
+                                   : std::array<Index, 3>{n, n, n});
+  stage.grid_s = watch.seconds();
 }
 
 // hex.axis-passes: relocate a copy of the grid, re-size each axis from its relocated
@@ -50,12 +55,8 @@ void resize_axes(HexStage& stage, const metric::MetricField& field, const spatia
     const std::array<Index, 3> cells =
         hexmesh::resized_axes(stage.cells, lengths, o.margin, hexmesh::kMaxGrid);
     if (cells == stage.cells) break;
-    stage.cells = cells;
     stage.axis_cells.push_back(cells);
-    const auto& c = stage.cells;
-    stage.mesh = hexmesh::overlay_grid(hexmesh::padded_box(solid, c, o.margin), c[0], c[1], c[2]);
-    stage.grid_vertices = stage.mesh.vertices();
-    stage.grid_hexes = stage.mesh.hexes();
+    set_grid(stage, solid, cells);
   }
   stage.axis_s = watch.seconds();
 }
@@ -254,9 +255,7 @@ void HexStage::record(Summary& summary) const {
   summary.set("hex.quality_floor", o.quality_floor);
   summary.set("hex.axis_passes", o.axis_passes);
   if (!axis_cells.empty()) {
-    nlohmann::json passes = nlohmann::json::array();
-    for (const auto& c : axis_cells) passes.push_back({c[0], c[1], c[2]});
-    summary.set("hex.axis_cells", passes);
+    summary.set("hex.axis_cells", axis_cells);
     summary.set("timing.hex_axis_s", axis_s);
   }
   summary.set("hex.fold_guard", o.fold_guard);
