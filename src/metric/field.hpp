@@ -11,7 +11,8 @@
 //    then exp: continuous across leaves, 2:1 faces included, and SPD by construction. A
 //    corner touching the solid averages the solid's leaves only (exterior leaves, known
 //    by their provenance, would pull the surface's sizes towards h_inf), so the field is
-//    continuous inside the solid and jumps only where it meets the outside;
+//    continuous inside the solid and jumps where it meets the outside (and across the
+//    faces of exterior leaves on which such corners lie, doc/metric.md);
 //    the corner table is built on first use;
 //  - size_at(p, ...): the smallest of the three sizes there (the isotropic size a
 //    simplex mesher would use);
