@@ -155,10 +155,20 @@ std::array<double, 3> grid_line_lengths(const metric::MetricField& field, const 
   return out;
 }
 
+namespace {
+
+// n cells on an axis (the margins included) clamped to [2 × margin + 2, max_cells]: at
+// least two cells across the solid's span.
+Index clamped_cells(double n, double margin_cells, Index max_cells) {
+  const Index low = Index(std::ceil(2 * margin_cells)) + 2;
+  return Index(std::clamp(n, double(low), double(std::max(low, max_cells))));
+}
+
+}  // namespace
+
 std::array<Index, 3> resized_axes(const std::array<Index, 3>& cells,
                                   const std::array<std::vector<double>, 3>& lengths,
                                   double margin_cells, Index max_cells) {
-  const Index low = Index(std::ceil(2 * margin_cells)) + 2;
   std::array<Index, 3> out = cells;
   for (int a = 0; a < 3; ++a) {
     std::vector<double> l = lengths[size_t(a)];
@@ -166,8 +176,8 @@ std::array<Index, 3> resized_axes(const std::array<Index, 3>& cells,
     const size_t k = std::min(l.size() - 1, size_t(kAxisLengthQuantile * double(l.size())));
     std::nth_element(l.begin(), l.begin() + std::ptrdiff_t(k), l.end());
     const double span = double(cells[size_t(a)]) - 2 * margin_cells;
-    const double n = std::round(span * l[k] / std::numbers::sqrt2) + 2 * margin_cells;
-    out[size_t(a)] = Index(std::clamp(n, double(low), double(std::max(low, max_cells))));
+    out[size_t(a)] = clamped_cells(std::round(span * l[k] / std::numbers::sqrt2) + 2 * margin_cells,
+                                   margin_cells, max_cells);
   }
   return out;
 }
@@ -176,13 +186,10 @@ std::array<Index, 3> grid_cells_from_field(const metric::MetricField& field, con
                                            double quantile, double margin_cells, Index max_cells,
                                            Index lines) {
   const std::array<double, 3> l = grid_line_lengths(field, solid, quantile, lines);
-  const Index low = Index(std::ceil(2 * margin_cells)) + 2;
   std::array<Index, 3> out{};
-  for (int a = 0; a < 3; ++a) {
-    const double n =
-        std::ceil(l[size_t(a)] * (1 - 1e-12)) + 2 * margin_cells;  // not up for rounding
-    out[size_t(a)] = Index(std::clamp(n, double(low), double(std::max(low, max_cells))));
-  }
+  for (int a = 0; a < 3; ++a)  // (1 − 1e-12): not up for rounding
+    out[size_t(a)] = clamped_cells(std::ceil(l[size_t(a)] * (1 - 1e-12)) + 2 * margin_cells,
+                                   margin_cells, max_cells);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,28 +38,40 @@ void make_grid(HexStage& stage, const metric::MetricField& field, const Box3& so
   stage.grid_s = watch.seconds();
 }
 
+// A relocated copy of stage.mesh that the stage can take instead of relocating again.
+struct Relocated {
+  hexmesh::HexMesh mesh;
+  hexmesh::RelocationReport report;
+};
+
 // hex.axis-passes: relocate a copy of the grid, re-size each axis from its relocated
 // inside edges (hexmesh::resized_axes), a new uniform grid with those cells; until the
 // cells stay the same. stage.mesh stays a uniform grid; each pass's cells in
-// stage.axis_cells (the field's first).
-void resize_axes(HexStage& stage, const metric::MetricField& field, const spatial::TriangleBVH& bvh,
-                 const Box3& solid) {
+// stage.axis_cells (the field's first). When a pass leaves the cells as they are, its
+// relocated copy is returned: it is stage.mesh relocated (timing.hex_axis_s includes it).
+std::optional<Relocated> resize_axes(HexStage& stage, const metric::MetricField& field,
+                                     const spatial::TriangleBVH& bvh, const Box3& solid) {
   const hexmesh::Options& o = stage.options;
   const Stopwatch watch;
   stage.axis_cells = {stage.cells};
+  std::optional<Relocated> kept;
   for (int pass = 0; pass < o.axis_passes; ++pass) {
-    hexmesh::HexMesh relocated = stage.mesh;
-    hexmesh::relocate(relocated, field, o);
-    const hexmesh::InteriorHexes inside = hexmesh::interior_hexes(relocated, bvh, o.inside);
-    const auto lengths = hexmesh::lattice_axis_lengths(relocated, stage.cells, inside.inside, field,
+    Relocated r{stage.mesh, {}};
+    r.report = hexmesh::relocate(r.mesh, field, o);
+    const hexmesh::InteriorHexes inside = hexmesh::interior_hexes(r.mesh, bvh, o.inside);
+    const auto lengths = hexmesh::lattice_axis_lengths(r.mesh, stage.cells, inside.inside, field,
                                                        o.interpolation, o.length_intervals);
     const std::array<Index, 3> cells =
         hexmesh::resized_axes(stage.cells, lengths, o.margin, hexmesh::kMaxGrid);
-    if (cells == stage.cells) break;
+    if (cells == stage.cells) {
+      kept = std::move(r);
+      break;
+    }
     stage.axis_cells.push_back(cells);
     set_grid(stage, solid, cells);
   }
   stage.axis_s = watch.seconds();
+  return kept;
 }
 
 // Which hexes are inside, and their statistics (before relocation: also the submesh).
@@ -204,8 +217,9 @@ HexStage run_hex_stage(const metric::MetricField& field, const spatial::Triangle
   stage.options = options.hex;
   stage.budget = budget;
   make_grid(stage, field, solid);
+  std::optional<Relocated> relocated;
   if (stage.options.axis_passes > 0 && stage.options.grid_sized_by_field())
-    resize_axes(stage, field, bvh, solid);
+    relocated = resize_axes(stage, field, bvh, solid);
   if (stage.options.refine > 0) {
     const Stopwatch clock;
     hexmesh::refine_to_metric(stage.mesh, field, stage.options, stage.refinement);
@@ -216,7 +230,12 @@ HexStage run_hex_stage(const metric::MetricField& field, const spatial::Triangle
   Stopwatch clock;
   stage.interior_before = hexmesh::extract_hexes(stage.mesh, inside_before.inside, true);
   stage.stats_s += clock.seconds();
-  stage.relocation = hexmesh::relocate(stage.mesh, field, stage.options);
+  if (relocated) {  // the last axis pass relocated this grid (never refined: grid sized by field)
+    stage.mesh = std::move(relocated->mesh);
+    stage.relocation = std::move(relocated->report);
+  } else {
+    stage.relocation = hexmesh::relocate(stage.mesh, field, stage.options);
+  }
   stage.inside = inside_and_stats(stage, field, bvh, stage.after);
   clock.restart();
   stage.scaled_jacobian = hexmesh::min_scaled_jacobians(stage.mesh);
