@@ -16,6 +16,7 @@ constexpr int kReleaseRounds = 6;       // optimisations again after releasing f
 constexpr double kReleaseBelow = 0.05;  // features released around hexes below this quality
 constexpr int kFreeRounds = 3;    // optimisations again after freeing boundary vertices, at most
 constexpr int kLocalRings = 3;    // rings of hexes optimised again around the poor ones
+constexpr int kFreeRings = 6;     // the same after freeing boundary vertices (a wider untangling)
 constexpr Index kFreeAtMost = 8;  // inverted hexes freeing is tried on (or 0.1 % of the hexes)
 
 Vec3 point(const HexMesh& mesh, Index v) {
@@ -63,13 +64,13 @@ Mat3 box_target(const Mat3& Q, const metric::Metric& M) {
 }
 
 // The roles for optimising again around the hexes `poor` only: every vertex farther than
-// kLocalRings rings of hexes from their corners is held fixed. The rest of the mesh has
+// `rings` rings of hexes from their corners is held fixed. The rest of the mesh has
 // converged already, and a whole-mesh optimisation per round made a gear's rounds take
 // minutes.
 std::vector<VertexRole> local_roles(const HexMesh& mesh, const VertexHexes& around,
                                     const std::vector<VertexRole>& role,
-                                    const std::vector<Index>& poor) {
-  const std::vector<char> near = vertices_near(mesh, around, poor, kLocalRings);
+                                    const std::vector<Index>& poor, int rings) {
+  const std::vector<char> near = vertices_near(mesh, around, poor, rings);
   std::vector<VertexRole> out = role;
   for (size_t v = 0; v < out.size(); ++v)
     if (!near[v]) out[v] = VertexRole::fixed;
@@ -189,13 +190,16 @@ Index release_features(const HexMesh& mesh, const VertexHexes& around,
 
 // Validity before features, then before the surface (body_fit.hpp, step 4): rounds of
 // releasing features around the poor hexes, then of freeing the boundary vertices of the
-// few still inverted, each followed by `optimize(around, poor)` near them; a free round
-// that leaves no fewer inverted or lets a vertex wander off is undone.
+// few still inverted, each followed by `optimize(around, poor, rings)` near them
+// (kLocalRings rings of hexes; kFreeRings after freeing, as a fold the freed vertices
+// alone cannot undo may need its neighbours' room: pump_bottom's one buffer hex at
+// scaled Jacobian -0.0003); a free round that leaves no fewer inverted or lets a vertex
+// wander off is undone.
 template <typename Optimize>
 void validity_rounds(BodyFit& fit, Optimize&& optimize) {
   const VertexHexes around = vertex_hexes(fit.mesh);
-  const auto again = [&](const std::vector<Index>& poor) {
-    const OptimizeReport r = optimize(around, poor);
+  const auto again = [&](const std::vector<Index>& poor, int rings) {
+    const OptimizeReport r = optimize(around, poor, rings);
     fit.optimize.vertex_updates += r.vertex_updates;
     fit.optimize.still_inverted = r.still_inverted;
     fit.optimize.inverted_after = r.inverted_after;
@@ -204,7 +208,7 @@ void validity_rounds(BodyFit& fit, Optimize&& optimize) {
   for (int round = 0; round < kReleaseRounds; ++round) {
     const std::vector<Index> poor = hexes_at_most(fit.mesh, kReleaseBelow);
     if (poor.empty() || release_features(fit.mesh, around, poor, fit.boundary) == 0) break;
-    again(poor);
+    again(poor, kLocalRings);
   }
   Damage damage = damage_of(fit.mesh);
   for (int round = 0; round < kFreeRounds; ++round) {
@@ -215,7 +219,7 @@ void validity_rounds(BodyFit& fit, Optimize&& optimize) {
     if (free_boundary(fit.mesh, target, fit.boundary) == 0 &&
         free_boundary(fit.mesh, hexes_touching(fit.mesh, around, target), fit.boundary) == 0)
       break;
-    again(target);
+    again(target, kFreeRings);
     Damage after = damage_of(fit.mesh);
     if (after.better_than(damage) &&
         !freed_too_far(fit.mesh, around, kept, kept_boundary.role, fit.boundary.role)) {
@@ -255,7 +259,10 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   Stopwatch clock;
   std::vector<std::uint8_t> core(inside.size());
   std::transform(inside.begin(), inside.end(), core.begin(), [](auto f) { return f ? 1 : 0; });
+  const Index notches = fill_notches(mesh, bvh, core);
   fit.core = repair_core(mesh, core);
+  fit.core.notches = notches;
+  fit.core.given -= notches;  // the inside hexes, as flagged before the notches
   if (fit.core.hexes == 0) throw BadInput("the body-fitted mesh: no hex is inside the solid");
   fit.core_s = clock.seconds();
 
@@ -282,8 +289,8 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   clock.restart();
   const SurfaceProjector projector(bvh, features, fit.boundary, patches);
   fit.optimize = optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
-  validity_rounds(fit, [&](const VertexHexes& around, const std::vector<Index>& poor) {
-    return optimize_hexes(fit.mesh, local_roles(fit.mesh, around, fit.boundary.role, poor),
+  validity_rounds(fit, [&](const VertexHexes& around, const std::vector<Index>& poor, int rings) {
+    return optimize_hexes(fit.mesh, local_roles(fit.mesh, around, fit.boundary.role, poor, rings),
                           &projector, targets, options.optimize);
   });
   fit.polish = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, options.optimize);

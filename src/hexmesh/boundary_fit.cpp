@@ -203,10 +203,29 @@ void assign_chain(HexMesh& mesh, const std::vector<Index>& path, Index id,
   }
 }
 
-// Captures one curve between its end vertices (or around a loop); false if it cannot.
-bool capture_curve(HexMesh& mesh, const BoundaryGraph& g, const FeatureCurve& curve, Index id,
-                   Index s, Index t, BoundaryFit& fit) {
+// With the boundary quads' patches and the curve's two sides known: the boundary vertices
+// that do not touch a quad of each side, banned from the curve's chain. A chain's vertex
+// is where the boundary turns from one side to the other; a vertex of one side only,
+// taken, drags that side's face (on two plates across a gap, the side face's middle)
+// onto the curve and flattens the hexes between. A curve with no chain left is missed.
+std::vector<char> one_sided(const HexMesh& mesh, const BoundaryGraph& g,
+                            const std::vector<Index>& quad_patch, const FeatureCurve& curve) {
   std::vector<char> banned(size_t(mesh.vertices()), 0);
+  if (quad_patch.empty() || curve.patches[0] < 0 || curve.patches[1] < 0) return banned;
+  for (Index v : g.vertices) {
+    bool side[2] = {false, false};
+    for (size_t i = g.quad_start[size_t(v)]; i < g.quad_start[size_t(v) + 1]; ++i)
+      for (int k = 0; k < 2; ++k)
+        side[k] = side[k] || quad_patch[size_t(g.quads[i])] == curve.patches[k];
+    banned[size_t(v)] = !(side[0] && side[1]);
+  }
+  return banned;
+}
+
+// Captures one curve between its end vertices (or around a loop); false if it cannot.
+bool capture_curve(HexMesh& mesh, const BoundaryGraph& g, const std::vector<Index>& quad_patch,
+                   const FeatureCurve& curve, Index id, Index s, Index t, BoundaryFit& fit) {
+  std::vector<char> banned = one_sided(mesh, g, quad_patch, curve);
   if (s != t) {
     const std::vector<Index> path = chain(mesh, g, fit.role, curve, s, t, banned);
     if (path.size() < 2) return false;
@@ -218,7 +237,7 @@ bool capture_curve(HexMesh& mesh, const BoundaryGraph& g, const FeatureCurve& cu
   if (m < 0 || m == s) return false;
   const std::vector<Index> there = chain(mesh, g, fit.role, curve, s, m, banned);
   if (there.size() < 2) return false;
-  for (Index v : there) banned[size_t(v)] = v != s;
+  for (Index v : there) banned[size_t(v)] = banned[size_t(v)] || v != s;
   const std::vector<Index> back = chain(mesh, g, fit.role, curve, m, s, banned);
   if (back.size() < 3) return false;
   assign_chain(mesh, there, id, curve, fit);
@@ -311,7 +330,7 @@ BoundaryFit fit_boundary(HexMesh& mesh, const spatial::TriangleBVH& bvh, const F
         mesh.V.row(s) = curve.points.front().transpose();
       }
     }
-    if (s >= 0 && t >= 0 && capture_curve(mesh, g, curve, Index(c), s, t, fit))
+    if (s >= 0 && t >= 0 && capture_curve(mesh, g, quad_patch, curve, Index(c), s, t, fit))
       ++fit.curves_captured, fit.captured[c] = 1;
     else
       fit.missed_length += length;

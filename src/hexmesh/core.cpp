@@ -8,6 +8,7 @@
 #include "core/disjoint_sets.hpp"
 #include "hexmesh/quality.hpp"
 #include "hexmesh/vertex_hexes.hpp"
+#include "spatial/segment_triangle.hpp"
 
 namespace octometric::hexmesh {
 namespace {
@@ -94,7 +95,59 @@ void repair_defect(const HexMesh& mesh, const std::vector<Index>& hexes, bool ad
   }
 }
 
+bool crosses_surface(const spatial::TriangleBVH& surface, const Vec3& p, const Vec3& q) {
+  Box3 box;
+  box.extend(p);
+  box.extend(q);
+  const surface::TriangleMesh& m = surface.mesh();
+  for (Index t : surface.triangles_with_bounds_overlapping(box))
+    if (spatial::segment_crosses_triangle(p, q, m.corner(t, 0), m.corner(t, 1), m.corner(t, 2)))
+      return true;
+  return false;
+}
+
+Vec3 centroid(const HexMesh& mesh, Index h) {
+  Vec3 c = Vec3::Zero();
+  for (int k = 0; k < 8; ++k) c += mesh.V.row(mesh.H(h, k)).transpose();
+  return c / 8;
+}
+
+Index across(const HexFaces& faces, Index h, int f) {
+  const Index q = faces.hex2face(h, f);
+  return faces.face2hex(q, 0) == h ? faces.face2hex(q, 1) : faces.face2hex(q, 0);
+}
+
+// Whether hex h (outside the core) is a notch: see fill_notches.
+bool is_notch(const HexMesh& mesh, const HexFaces& faces, const spatial::TriangleBVH& surface,
+              const std::vector<std::uint8_t>& in_core, Index h) {
+  constexpr int kOpposite[3][2] = {{0, 1}, {2, 4}, {3, 5}};  // kHexFace's opposite pairs
+  for (const auto& pair : kOpposite) {
+    const Index a = across(faces, h, pair[0]), b = across(faces, h, pair[1]);
+    if (a < 0 || b < 0 || !in_core[size_t(a)] || !in_core[size_t(b)]) continue;
+    if (!crosses_surface(surface, centroid(mesh, a), centroid(mesh, b))) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+Index fill_notches(const HexMesh& mesh, const spatial::TriangleBVH& surface,
+                   std::vector<std::uint8_t>& in_core) {
+  OM_ASSERT(Index(in_core.size()) == mesh.hexes(), "core flags are not #H");
+  const HexFaces faces = build_faces(mesh);
+  Index added = 0;
+  for (;;) {
+    std::vector<char> fill(in_core.size(), 0);
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::ptrdiff_t h = 0; h < std::ptrdiff_t(mesh.hexes()); ++h)
+      fill[size_t(h)] = !in_core[size_t(h)] && is_notch(mesh, faces, surface, in_core, Index(h));
+    const Index found = Index(std::count(fill.begin(), fill.end(), char(1)));
+    if (found == 0) return added;
+    for (size_t h = 0; h < fill.size(); ++h)
+      if (fill[h]) in_core[h] = 1;
+    added += found;
+  }
+}
 
 std::vector<Index> nonmanifold_core_vertices(const HexMesh& mesh,
                                              const std::vector<std::uint8_t>& in_core) {

@@ -20,11 +20,13 @@
 #include <vector>
 
 #include "hexmesh/hex_mesh.hpp"
+#include "spatial/triangle_bvh.hpp"
 
 namespace octometric::hexmesh {
 
 struct CoreReport {
   Index given = 0;           ///< hexes flagged on entry
+  Index notches = 0;         ///< hexes fill_notches added before (set by its caller)
   Index hexes = 0;           ///< in the repaired core
   Index added = 0;           ///< hexes added by the repair
   Index removed = 0;         ///< hexes removed by it
@@ -39,6 +41,16 @@ struct CoreReport {
 /// is there. For tests and reports.
 std::vector<Index> nonmanifold_core_vertices(const HexMesh& mesh,
                                              const std::vector<std::uint8_t>& in_core);
+
+/// Fills the core's notches one hex deep in place and returns how many hexes it added: a
+/// hex outside the core whose neighbours across two opposite faces are both in it joins
+/// when the segment between those two neighbours' centroids crosses no triangle of
+/// `surface` (a staircase's one-cell step on a bent grid; a gap or slot of the solid
+/// between the two stays open). In rounds on the state at each round's start, ascending,
+/// until none is found: deterministic. Without it the buffer layer is pinched into the
+/// notch and its hexes fold when projected (two plates' side faces).
+Index fill_notches(const HexMesh& mesh, const spatial::TriangleBVH& surface,
+                   std::vector<std::uint8_t>& in_core);
 
 /// Repairs `in_core` (#H flags) in place as described above.
 CoreReport repair_core(const HexMesh& mesh, std::vector<std::uint8_t>& in_core,

@@ -62,6 +62,7 @@ void HexFitStage::record(Summary& summary) const {
   summary.set("hexfit.buffer_elements", f.mesh.hexes() - core);
   summary.set("hexfit.buffer_folded_vertices", f.buffer.inverted_vertices);
   summary.set("hexfit.core_added", f.core.added);
+  summary.set("hexfit.core_notches_filled", f.core.notches);
   summary.set("hexfit.core_removed", f.core.removed);
   summary.set("hexfit.core_vertex_defects", f.core.vertex_defects);
   summary.set("hexfit.core_edge_defects", f.core.edge_defects);

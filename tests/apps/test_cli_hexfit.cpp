@@ -80,11 +80,13 @@ TEST_CASE("run --hex.fit refuses an open surface, and fails cleanly when hexes s
   CHECK(refused.err.find("open.stl: --hex.fit: the surface is not closed") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(t / "o" / "hex_mesh.vtu"));
 
-  // Two plates with a gap thinner than the cells, the untangling capped at one sweep per
-  // phase: hexes stay inverted, and the run fails with them in hexfit_inverted.vtu.
+  // Two plates across a gap of 0.005, far thinner than the cells, the untangling capped at
+  // one sweep per phase: hexes stay inverted (13–15 measured, more than the last resort
+  // takes; across a gap of 0.02 the plates now fit even so), and the run fails with them
+  // in hexfit_inverted.vtu.
   surface::write_stl_binary(
       t / "plates.stl", shapes::concatenate(shapes::box(Vec3::Zero(), Vec3(4, 4, 0.3), 4),
-                                            shapes::box(Vec3(0, 0, 0.32), Vec3(4, 4, 0.62), 4)));
+                                            shapes::box(Vec3(0, 0, 0.305), Vec3(4, 4, 0.605), 4)));
   const auto failed = run_cli("run " + quote(t / "plates.stl") + " --out " + quote(t / "p") +
                               " --hex.grid-from-field --metric.gradation 0.3 --hex.fit true"
                               " --hex.fit-max-iterations 1");

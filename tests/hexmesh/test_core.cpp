@@ -6,6 +6,8 @@
 
 #include "hexmesh/core.hpp"
 #include "hexmesh/overlay_grid.hpp"
+#include "shapes/shapes.hpp"
+#include "spatial/triangle_bvh.hpp"
 
 using namespace octometric;
 using namespace octometric::hexmesh;
@@ -124,4 +126,37 @@ TEST_CASE("core: with adding only from the start the set only grows") {
   for (size_t h = 0; h < in.size(); ++h)
     if (before[h]) CHECK(in[h] == 1);
   CHECK(nonmanifold_core_vertices(mesh, in).empty());
+}
+
+TEST_CASE("core: a notch one hex deep is filled, a gap of the solid between two hexes is not") {
+  const HexMesh mesh = grid(6);
+  SECTION("a notch in a block inside a box") {
+    const auto surface = shapes::box(Vec3::Constant(0.5), Vec3::Constant(5.5), 2);
+    const spatial::TriangleBVH box(surface);  // keeps a reference to the mesh
+    std::vector<std::uint8_t> in(size_t(mesh.hexes()), 0);
+    for (Index k = 1; k < 5; ++k)
+      for (Index j = 1; j < 5; ++j)
+        for (Index i = 1; i < 5; ++i) in[size_t(cell(6, i, j, k))] = 1;
+    in[size_t(cell(6, 1, 2, 2))] = 0;  // core on both sides in y and in z
+    CHECK(fill_notches(mesh, box, in) == 1);
+    CHECK(in[size_t(cell(6, 1, 2, 2))] == 1);
+    CHECK(count(in) == 64);
+    CHECK(fill_notches(mesh, box, in) == 0);
+  }
+  SECTION("two plates across a gap: the gap's layer stays outside") {
+    // Lower plate z in [0.5, 2.9], upper [3.1, 5.5]; the layer k = 3 (z in [3, 4]) stands
+    // for the gap's hexes: between core hexes below and above, but the segment joining
+    // those crosses the surface twice.
+    const auto plates =
+        shapes::concatenate(shapes::box(Vec3(0.5, 0.5, 0.5), Vec3(5.5, 5.5, 2.9), 2),
+                            shapes::box(Vec3(0.5, 0.5, 3.1), Vec3(5.5, 5.5, 5.5), 2));
+    const spatial::TriangleBVH surface(plates);
+    std::vector<std::uint8_t> in(size_t(mesh.hexes()), 0);
+    for (Index k : {1, 2, 4})
+      for (Index j = 1; j < 5; ++j)
+        for (Index i = 1; i < 5; ++i) in[size_t(cell(6, i, j, k))] = 1;
+    const auto before = in;
+    CHECK(fill_notches(mesh, surface, in) == 0);
+    CHECK(in == before);
+  }
 }

@@ -75,7 +75,7 @@ TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted he
   set_log_quiet(true);
   const auto names = model_names();
   const Stopwatch all;
-  int fitted = 0, refused = 0;
+  int fitted = 0, refused = 0, lifted = 0;
   for (const std::string& name : names) {
     INFO(name);
     pipeline::PipelineOptions options;
@@ -92,12 +92,14 @@ TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted he
       REQUIRE(!sj.empty());
       const double worst = *std::min_element(sj.begin(), sj.end());
       CHECK(worst > 0);
-      // The last polish never lowers the worst hex; on the horse it lifts it (measured
-      // 0.136 -> 0.190 on 2026-12-25).
+      // The last polish never lowers the worst hex, and lifts it on some models (measured
+      // 2026-12-25, second session: cheese 0.0620 -> 0.0657, dino_toy 0.1039 -> 0.1054;
+      // the horse's 0.136 -> 0.190 of the first session is gone with the notches filled,
+      // its worst hex being 0.290 before the polish).
       const auto& polish = run.hexfit->fit.polish;
       CHECK(polish.min_sj_after >= polish.min_sj_before);
       CHECK(polish.min_sj_after == worst);
-      if (name == "horse.off") CHECK(polish.min_sj_after > polish.min_sj_before + 0.03);
+      lifted += polish.min_sj_after > polish.min_sj_before;
       ++fitted;
       WARN(name << ": " << sj.size() << " hexes, min scaled Jacobian " << worst << ", Hausdorff "
                 << run.hexfit->relative(run.hexfit->hausdorff.hausdorff) << ", " << watch.seconds()
@@ -110,5 +112,6 @@ TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted he
   }
   CHECK(fitted == 16);  // the 15 closed models and the 1.55M-triangle horse
   CHECK(refused == 3);  // motor_dirty, spider_degenerate, bunny_scan_open
+  CHECK(lifted > 0);
   WARN("all models: " << all.seconds() << " s");
 }

@@ -12,6 +12,7 @@
 #include "hexmesh/quality.hpp"
 #include "pipeline/driver.hpp"
 #include "shapes/shapes.hpp"
+#include "spatial/segment_triangle.hpp"
 
 using namespace octometric;
 using pipeline::Stage;
@@ -88,9 +89,10 @@ TEST_CASE("hexfit: a torus") {
 
 TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid") {
   // At the field's own size the plate's rims are cells wide: chains that would flatten
-  // faces are not taken and curves whose vertices stay in poor hexes are released, so
-  // some rims are given up and every hex is valid (measured: min scaled Jacobian 0.18,
-  // Hausdorff 2.7 %, 8 of 12 curves).
+  // faces, or that pass through a vertex touching only one of the curve's two sides, are
+  // not taken and curves whose vertices stay in poor hexes are released, so some rims are
+  // given up and every hex is valid (measured: min scaled Jacobian 0.21, Hausdorff 2.9 %,
+  // 5 of 12 curves).
   set_log_quiet(true);
   Summary summary;
   const auto plate = shapes::box(Vec3::Zero(), Vec3(4, 4, 0.2), 8);
@@ -100,15 +102,16 @@ TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid")
   const std::vector<double> sj = hexmesh::min_scaled_jacobians(run.hexfit->fit.mesh);
   CHECK(*std::min_element(sj.begin(), sj.end()) >= 0.1);
   CHECK(summary.at("hexfit.inverted").get<Index>() == 0);
-  CHECK(summary.at("hexfit.feature_curves_captured").get<Index>() >= 6);
+  CHECK(summary.at("hexfit.feature_curves_captured").get<Index>() >= 4);
   CHECK(summary.at("hexfit.hausdorff").get<double>() <= 0.03);
 }
 
 TEST_CASE("hexfit: two plates across a gap thinner than the cells: valid, a few vertices freed") {
-  // At the plates' corners beside the 0.02 gap three buffer hexes stay inverted with no
-  // feature vertex left to release; their boundary vertices are set free (the last
-  // resort) and the mesh untangles (measured: min 0.188, Hausdorff 1.6 %, 12 freed).
-  // No hex spans the gap.
+  // The core's side faces are staircases with one-hex notches (filled, 14 hexes: the
+  // gap's layer between the plates stays open), and at the plates' corners beside the
+  // 0.02 gap a few buffer hexes stay inverted with no feature vertex left to release;
+  // their boundary vertices are set free (the last resort) and the mesh untangles
+  // (measured: min 0.176, Hausdorff 1.6 %, 4 freed). No hex spans the gap.
   set_log_quiet(true);
   const auto plates = shapes::concatenate(shapes::box(Vec3::Zero(), Vec3(4, 4, 0.3), 4),
                                           shapes::box(Vec3(0, 0, 0.32), Vec3(4, 4, 0.62), 4));
@@ -152,19 +155,6 @@ struct Crossing {
   std::vector<Index> crossed;  ///< hexes on either side of the faces crossed
 };
 
-bool segment_hits_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
-                           const Vec3& c) {
-  const Vec3 d = q - p, e1 = b - a, e2 = c - a, h = d.cross(e2);
-  const double det = e1.dot(h);
-  if (std::abs(det) < 1e-14) return false;
-  const Vec3 s = p - a;
-  const double u = s.dot(h) / det;
-  if (u < 0 || u > 1) return false;
-  const Vec3 k = s.cross(e1);
-  const double v = d.dot(k) / det, t = e2.dot(k) / det;
-  return v >= 0 && u + v <= 1 && t >= 0 && t <= 1;
-}
-
 Crossing cross(const hexmesh::HexMesh& mesh, const hexmesh::HexFaces& faces, const Vec3& p,
                const Vec3& q) {
   Crossing c;
@@ -172,8 +162,8 @@ Crossing cross(const hexmesh::HexMesh& mesh, const hexmesh::HexFaces& faces, con
   for (Index f = 0; f < Index(faces.quad.rows()); ++f) {
     if (faces.face2hex(f, 1) < 0) continue;
     const auto& r = faces.quad.row(f);
-    if (segment_hits_triangle(p, q, x(r[0]), x(r[1]), x(r[2])) ||
-        segment_hits_triangle(p, q, x(r[0]), x(r[2]), x(r[3]))) {
+    if (spatial::segment_crosses_triangle(p, q, x(r[0]), x(r[1]), x(r[2])) ||
+        spatial::segment_crosses_triangle(p, q, x(r[0]), x(r[2]), x(r[3]))) {
       ++c.hexes;
       c.crossed.push_back(faces.face2hex(f, 0));
       c.crossed.push_back(faces.face2hex(f, 1));
