@@ -82,6 +82,12 @@ T get(const std::string& in, size_t& at) {
 struct MetricField::Corners {
   std::vector<std::array<Index, 8>> ids;
   std::vector<Packed> log;
+  /// Exterior leaves on whose faces or edges smaller leaves have corners (virtual_rows
+  /// below): per leaf its row in `nodes`, or -1.
+  std::vector<std::int32_t> virtual_row;
+  /// Per such leaf, the 3×3×3 nodes of its 2×2×2 virtual children (x fastest): the
+  /// corner's index where a corner sits there, else -1 (the leaf's own trilinear value).
+  std::vector<std::array<Index, 27>> nodes;
 };
 
 MetricField::MetricField(octree::Frame frame, octree::LinearOctree tree,
@@ -266,6 +272,60 @@ void interpolate_hanging_corners(const std::vector<CornerKey>& keys,
   }
 }
 
+// The 27 nodes of exterior leaf o's virtual children that are corners of the table, by
+// index (-1 where none is); false when none but o's own 8 corners is.
+bool virtual_nodes(const octree::Octant& o, const std::vector<CornerKey>& keys,
+                   std::array<Index, 27>& nodes) {
+  const std::uint32_t half = o.length() / 2;
+  bool any = false;
+  for (int n = 0; n < 27; ++n) {
+    const int i = n % 3, j = (n / 3) % 3, k = n / 9;
+    const CornerKey key{o.x + std::uint32_t(i) * half, o.y + std::uint32_t(j) * half,
+                        o.z + std::uint32_t(k) * half};
+    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+    nodes[size_t(n)] = it != keys.end() && *it == key ? Index(it - keys.begin()) : -1;
+    const bool own_corner = i != 1 && j != 1 && k != 1;
+    any = any || (!own_corner && nodes[size_t(n)] >= 0);
+  }
+  return any;
+}
+
+// Where the solid meets the outside a regular corner averages the solid's leaves only,
+// so a corner that a smaller solid leaf has on a larger exterior leaf's face or edge is
+// not that leaf's interpolation there. Such an exterior leaf is interpolated over its
+// 2×2×2 virtual children instead, whose nodes are those corners where they exist: the two
+// sides of its faces then agree (2:1 across faces), and the solid keeps its own values.
+// Fills row (per leaf) and nodes (rows in leaf order).
+void virtual_rows(const std::vector<octree::Octant>& leaves,
+                  const std::vector<Provenance>& provenance, const std::vector<CornerKey>& keys,
+                  std::vector<std::int32_t>& row, std::vector<std::array<Index, 27>>& rows) {
+  const std::ptrdiff_t n = std::ptrdiff_t(leaves.size());
+  std::vector<std::array<Index, 27>> nodes(leaves.size());
+  std::vector<char> has(leaves.size(), 0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    if (provenance[size_t(i)] == Provenance::exterior && leaves[size_t(i)].length() >= 2)
+      has[size_t(i)] = virtual_nodes(leaves[size_t(i)], keys, nodes[size_t(i)]);
+  row.assign(leaves.size(), -1);
+  for (size_t i = 0; i < leaves.size(); ++i)
+    if (has[i]) {
+      row[i] = std::int32_t(rows.size());
+      rows.push_back(nodes[i]);
+    }
+}
+
+// Σ_k w_k(t) v_k, w_k the trilinear weight at t of the unit cube's corner k (bit 0 → +x,
+// bit 1 → +y, bit 2 → +z).
+Packed trilinear(const std::array<Packed, 8>& v, const Vec3& t) {
+  Packed s{};
+  for (int k = 0; k < 8; ++k) {
+    const double w = ((k & 1) ? t.x() : 1 - t.x()) * ((k & 2) ? t.y() : 1 - t.y()) *
+                     ((k & 4) ? t.z() : 1 - t.z());
+    for (int q = 0; q < 6; ++q) s[size_t(q)] += w * v[size_t(k)][size_t(q)];
+  }
+  return s;
+}
+
 }  // namespace
 
 // A corner inside a face or an edge of a larger leaf (a hanging corner) takes that
@@ -285,6 +345,7 @@ const MetricField::Corners& MetricField::corners() const {
     const std::vector<Index> hanging_on =
         average_regular_corners(keys, tree_, locator_, provenance_, leaf_log, c->log);
     interpolate_hanging_corners(keys, leaves, hanging_on, c->ids, c->log);
+    virtual_rows(leaves, provenance_, keys, c->virtual_row, c->nodes);
     corners_ = std::move(c);
   });
   return *corners_;
@@ -305,6 +366,8 @@ MetricField MetricField::scaled_lengths(double s) const {
   auto c = std::make_unique<Corners>();
   c->ids = mine.ids;
   c->log = mine.log;
+  c->virtual_row = mine.virtual_row;
+  c->nodes = mine.nodes;
   const double shift = 2 * std::log(s);
   for (auto& l : c->log)
     for (int q = 0; q < 3; ++q) l[size_t(q)] += shift;  // xx, yy, zz: the diagonal
@@ -325,14 +388,24 @@ Metric MetricField::metric_in_leaf(const Vec3& p, Index leaf, Interpolation how)
   const Vec3 t =
       ((p - frame_.origin) / frame_.unit() - Vec3(double(o.x), double(o.y), double(o.z))) /
       double(o.length());
-  Packed s{};
-  for (int k = 0; k < 8; ++k) {
-    const double w = ((k & 1) ? t.x() : 1 - t.x()) * ((k & 2) ? t.y() : 1 - t.y()) *
-                     ((k & 4) ? t.z() : 1 - t.z());
-    const Packed& l = c.log[size_t(c.ids[size_t(leaf)][size_t(k)])];
-    for (int q = 0; q < 6; ++q) s[size_t(q)] += w * l[size_t(q)];
+  std::array<Packed, 8> own;
+  for (int k = 0; k < 8; ++k) own[size_t(k)] = c.log[size_t(c.ids[size_t(leaf)][size_t(k)])];
+  const std::int32_t row = c.virtual_row[size_t(leaf)];
+  if (row < 0) return Metric::exp(trilinear(own, t));
+  // The virtual child holding t, and trilinear over its 8 nodes.
+  int child[3];
+  Vec3 u;
+  for (int a = 0; a < 3; ++a) {
+    child[a] = t[a] >= 0.5 ? 1 : 0;
+    u[a] = 2 * t[a] - child[a];
   }
-  return Metric::exp(s);
+  std::array<Packed, 8> node;
+  for (int k = 0; k < 8; ++k) {
+    const int i = child[0] + (k & 1), j = child[1] + ((k >> 1) & 1), l = child[2] + ((k >> 2) & 1);
+    const Index id = c.nodes[size_t(row)][size_t(i + 3 * j + 9 * l)];
+    node[size_t(k)] = id >= 0 ? c.log[size_t(id)] : trilinear(own, Vec3(i, j, l) / 2);
+  }
+  return Metric::exp(trilinear(node, u));
 }
 
 double MetricField::size_at(const Vec3& p, Interpolation how) const {

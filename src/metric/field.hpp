@@ -10,10 +10,10 @@
 //    inside a face or edge of a larger leaf (hanging), that leaf's interpolation there —
 //    then exp: continuous across leaves, 2:1 faces included, and SPD by construction. A
 //    corner touching the solid averages the solid's leaves only (exterior leaves, known
-//    by their provenance, would pull the surface's sizes towards h_inf), so the field is
-//    continuous inside the solid and jumps where it meets the outside (and across the
-//    faces of exterior leaves on which such corners lie, doc/metric.md);
-//    the corner table is built on first use;
+//    by their provenance, would pull the surface's sizes towards h_inf); an exterior leaf
+//    on whose faces or edges smaller leaves have such corners is interpolated over its
+//    2×2×2 virtual children with those corners as nodes, so the field is continuous
+//    everywhere and the solid keeps its own values; the corner table is built on first use;
 //  - size_at(p, ...): the smallest of the three sizes there (the isotropic size a
 //    simplex mesher would use);
 //  - provenance_at(p): which source set the size of the leaf containing p

@@ -210,3 +210,50 @@ TEST_CASE("provenance: log-Euclidean corners at the surface average the solid's 
   CHECK(*std::max_element(with.begin(), with.end()) <
         *std::max_element(without.begin(), without.end()));
 }
+
+TEST_CASE("provenance: with labels the log-Euclidean field is continuous at the solid's boundary") {
+  // A regular corner touching the solid averages the solid's leaves only, so where a
+  // smaller solid leaf has a corner on a larger exterior leaf's face the exterior leaf is
+  // interpolated over its virtual children, whose nodes are those corners: the two sides
+  // agree. (Without it the log size jumped by up to 1.1 across such faces on wj-narrow's end
+  // faces.) Either side of points on each shared face (its centre, a quarter and 0.95 of
+  // the way to a corner), 1e-9 of the smaller leaf's size away, in the labelled field;
+  // and the solid's own values are those of the corner means.
+  pipeline::PipelineOptions options;
+  const auto r = run_labelled(shapes::torus(3, 1, 64, 32), options);
+  const auto& tree = r.run->tree();
+  const metric::MetricField field(tree.frame, tree.tree, r.metrics, r.report.h_inf, r.provenance);
+  double worst = 0;
+  Index faces = 0, mixed = 0;
+  std::vector<Index> around;
+  for (Index i = 0; i < tree.tree.size(); ++i) {
+    const auto& oi = tree.tree.leaf(i);
+    tree.tree.neighbours(i, octree::Connectivity::face, around);
+    for (const Index j : around) {
+      const auto& oj = tree.tree.leaf(j);
+      if (oj.level > oi.level || (oj.level == oi.level && j < i))
+        continue;  // from the smaller side
+      const Vec3 ci = tree.frame.cell_centre(oi), cj = tree.frame.cell_centre(oj);
+      int axis = 0;
+      (cj - ci).cwiseAbs().maxCoeff(&axis);
+      Vec3 n = Vec3::Zero();
+      n[axis] = cj[axis] > ci[axis] ? 1 : -1;
+      const double half = 0.5 * tree.frame.cell_size(oi.level);
+      Vec3 towards_corner = Vec3::Constant(half);
+      towards_corner[axis] = 0;
+      for (const double f : {0.0, 0.25, 0.95}) {
+        const Vec3 p = ci + half * n + f * towards_corner;
+        const double eps = 1e-9 * 2 * half;
+        const Mat3 a = field.metric_at(p - eps * n, metric::Interpolation::log_euclidean).log();
+        const Mat3 b = field.metric_at(p + eps * n, metric::Interpolation::log_euclidean).log();
+        worst = std::max(worst, (a - b).norm() / std::max(1.0, a.norm()));
+      }
+      ++faces;
+      mixed += (r.provenance[size_t(i)] == Provenance::exterior) !=
+               (r.provenance[size_t(j)] == Provenance::exterior);
+    }
+  }
+  INFO(faces << " faces, " << mixed << " between the solid and the outside, worst jump " << worst);
+  CHECK(mixed > 1000);
+  CHECK(worst < 1e-6);
+}

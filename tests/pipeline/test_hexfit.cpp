@@ -91,7 +91,7 @@ TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid")
   // At the field's own size the plate's rims are cells wide: chains that would flatten
   // faces, or that pass through a vertex touching only one of the curve's two sides, are
   // not taken and curves whose vertices stay in poor hexes are released, so some rims are
-  // given up and every hex is valid (measured: min scaled Jacobian 0.21, Hausdorff 2.9 %,
+  // given up and every hex is valid (measured: min scaled Jacobian 0.20, Hausdorff 2.6 %,
   // 5 of 12 curves).
   set_log_quiet(true);
   Summary summary;
@@ -107,11 +107,11 @@ TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid")
 }
 
 TEST_CASE("hexfit: two plates across a gap thinner than the cells: valid, a few vertices freed") {
-  // The core's side faces are staircases with one-hex notches (filled, 14 hexes: the
+  // The core's side faces are staircases with one-hex notches (filled, 19 hexes: the
   // gap's layer between the plates stays open), and at the plates' corners beside the
   // 0.02 gap a few buffer hexes stay inverted with no feature vertex left to release;
   // their boundary vertices are set free (the last resort) and the mesh untangles
-  // (measured: min 0.176, Hausdorff 1.6 %, 4 freed). No hex spans the gap.
+  // (measured: min 0.263, Hausdorff 1.7 %, 12 freed). No hex spans the gap.
   set_log_quiet(true);
   const auto plates = shapes::concatenate(shapes::box(Vec3::Zero(), Vec3(4, 4, 0.3), 4),
                                           shapes::box(Vec3(0, 0, 0.32), Vec3(4, 4, 0.62), 4));
