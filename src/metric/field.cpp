@@ -300,18 +300,25 @@ void virtual_rows(const std::vector<octree::Octant>& leaves,
                   const std::vector<Provenance>& provenance, const std::vector<CornerKey>& keys,
                   std::vector<std::int32_t>& row, std::vector<std::array<Index, 27>>& rows) {
   const std::ptrdiff_t n = std::ptrdiff_t(leaves.size());
-  std::vector<std::array<Index, 27>> nodes(leaves.size());
-  std::vector<char> has(leaves.size(), 0);
+  std::vector<char> has(leaves.size(), 0);  // a flag per leaf, the 27 nodes only per row
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (provenance[size_t(i)] == Provenance::exterior && leaves[size_t(i)].length() >= 2)
-      has[size_t(i)] = virtual_nodes(leaves[size_t(i)], keys, nodes[size_t(i)]);
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const octree::Octant& o = leaves[size_t(i)];
+    std::array<Index, 27> nodes;
+    has[size_t(i)] = provenance[size_t(i)] == Provenance::exterior && o.length() >= 2 &&
+                     virtual_nodes(o, keys, nodes);
+  }
   row.assign(leaves.size(), -1);
+  std::vector<Index> leaf_of;
   for (size_t i = 0; i < leaves.size(); ++i)
     if (has[i]) {
-      row[i] = std::int32_t(rows.size());
-      rows.push_back(nodes[i]);
+      row[i] = std::int32_t(leaf_of.size());
+      leaf_of.push_back(Index(i));
     }
+  rows.resize(leaf_of.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t r = 0; r < std::ptrdiff_t(rows.size()); ++r)
+    virtual_nodes(leaves[size_t(leaf_of[size_t(r)])], keys, rows[size_t(r)]);
 }
 
 // Σ_k w_k(t) v_k, w_k the trilinear weight at t of the unit cube's corner k (bit 0 → +x,
