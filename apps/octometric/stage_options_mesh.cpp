@@ -106,6 +106,9 @@ void add_hex_fit_options(po::options_description& d, hexmesh::Options& o) {
                   "how far the buffer layer's inner vertices move into the core, in (0, 1)");
   d.add_options()("hex.fit-max-iterations", value_of(o.fit_max_iterations),
                   "cap on the iterations of each optimisation phase of the body-fitted mesh");
+  d.add_options()("hex.fit-quality-goal", value_of(o.fit_quality_goal),
+                  "the last optimisation phases raise every hex whose worst scaled Jacobian is "
+                  "below this, in (0, 1)");
 }
 
 // TetGen's quality bound and the sizes it meshes at.

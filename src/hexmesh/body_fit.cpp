@@ -251,6 +251,28 @@ std::vector<Mat3> metric_targets(const HexMesh& mesh, const metric::MetricField&
   return W;
 }
 
+namespace {
+
+// polish_worst_hexes at the optimisation's goal, then at options.quality_goal if higher;
+// one report (the first's min_sj_before, the last's quality, the moves of both).
+OptimizeReport polish(BodyFit& fit, const VertexProjector& projector, const FitOptions& options) {
+  OptimizeReport report =
+      polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, options.optimize);
+  if (!(options.quality_goal > options.optimize.quality_goal)) return report;
+  OptimizeOptions stretch = options.optimize;
+  stretch.quality_goal = options.quality_goal;
+  const OptimizeReport more = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, stretch);
+  report.worst_iterations += more.worst_iterations;
+  report.vertex_updates += more.vertex_updates;
+  report.vertex_moves += more.vertex_moves;
+  report.min_sj_after = more.min_sj_after;
+  report.mean_sj_after = more.mean_sj_after;
+  report.seconds += more.seconds;
+  return report;
+}
+
+}  // namespace
+
 BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
                  const metric::MetricField& field, const spatial::TriangleBVH& bvh,
                  const FeatureSet& features, const PatchSurfaces* patches,
@@ -293,7 +315,7 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
     return optimize_hexes(fit.mesh, local_roles(fit.mesh, around, fit.boundary.role, poor, rings),
                           &projector, targets, options.optimize);
   });
-  fit.polish = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, options.optimize);
+  fit.polish = polish(fit, projector, options);
   for (size_t c = 0; c < features.curves.size(); ++c)
     if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {
       --fit.boundary.curves_captured;

@@ -40,6 +40,10 @@ struct FitOptions {
   /// pillow()'s fraction for the buffer layer, in (0, 1).
   double buffer_fraction = 0.5;
   OptimizeOptions optimize;
+  /// After the polish at optimize.quality_goal, a second one raises the hexes below this
+  /// (when higher): a polish never lowers the mesh's worst hex, so the goal of the
+  /// optimisation itself stays low and the path to a valid mesh is not changed by it.
+  double quality_goal = 0.5;
   /// Metric lookups of the targets.
   metric::Interpolation interpolation = metric::Interpolation::log_euclidean;
 };
@@ -52,7 +56,7 @@ struct BodyFit {
   PillowReport buffer;
   BoundaryFit boundary;
   OptimizeReport optimize;
-  OptimizeReport polish;  ///< polish_worst_hexes after the validity rounds
+  OptimizeReport polish;  ///< the polishes after the validity rounds, as one
   double core_s = 0, buffer_s = 0, projection_s = 0, optimize_s = 0;
 };
 

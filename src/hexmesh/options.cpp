@@ -79,6 +79,8 @@ void Options::validate() const {
   if (!(fit_buffer_fraction > 0 && fit_buffer_fraction < 1))
     bad("fit-buffer-fraction", fit_buffer_fraction, "in (0, 1)");
   if (fit_max_iterations < 1) bad("fit-max-iterations", fit_max_iterations, ">= 1");
+  if (!(fit_quality_goal > 0 && fit_quality_goal < 1))
+    bad("fit-quality-goal", fit_quality_goal, "in (0, 1)");
   if (!(length_intervals >= 1 && length_intervals <= kMaxIntervals))
     bad("length-intervals", length_intervals, "in [1, " + std::to_string(kMaxIntervals) + "]");
 }

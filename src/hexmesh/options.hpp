@@ -133,6 +133,8 @@ struct Options {
   double fit_buffer_fraction = 0.5;
   /// Cap on each optimisation phase's iterations (untangling, then smoothing).
   int fit_max_iterations = 200;
+  /// The last polish raises every hex whose worst scaled Jacobian is below it, in (0, 1).
+  double fit_quality_goal = 0.5;
 
   /// The hex stage was asked for (grid, grid_from_field, refine or target_elements set):
   /// `octometric run` goes on to it.

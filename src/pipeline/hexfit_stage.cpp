@@ -15,6 +15,7 @@ hexmesh::FitOptions fit_options(const hexmesh::Options& o) {
   hexmesh::FitOptions f;
   f.buffer_fraction = o.fit_buffer_fraction;
   f.optimize.max_iterations = o.fit_max_iterations;
+  f.quality_goal = o.fit_quality_goal;
   f.interpolation = o.interpolation;
   return f;
 }

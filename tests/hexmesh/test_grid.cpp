@@ -180,6 +180,8 @@ TEST_CASE("hexmesh: options — defaults valid, bad values name their key, names
   fails([](Options& b) { b.shrink_fraction = 1; }, "shrink-fraction");
   fails([](Options& b) { b.dice = -1; }, "dice");
   fails([](Options& b) { b.max_hexes = 0; }, "max-hexes");
+  fails([](Options& b) { b.fit_quality_goal = 0; }, "fit-quality-goal");
+  fails([](Options& b) { b.fit_quality_goal = 1; }, "fit-quality-goal");
   fails([](Options& b) { b.refine = 1, b.margin = 2.5; }, "margin");  // of the 5³ coarse grid
   for (auto t : {InsideTest::centroid, InsideTest::corners})
     CHECK(parse_inside_test(to_string(t)) == t);

@@ -80,19 +80,21 @@ TEST_CASE("hexfit: a cylinder, whose rims a staircase cannot follow without flat
 }
 
 TEST_CASE("hexfit: a sphere") {
-  check_fit(shapes::icosphere(1.0, 4), "sphere", 2000, {0.3, 0.005, 0.01, 0, 0});
+  // The second polish (hex.fit-quality-goal 0.5) lifts the worst hex past 0.3, where the
+  // first one stops (measured: 0.62).
+  check_fit(shapes::icosphere(1.0, 4), "sphere", 2000, {0.45, 0.005, 0.01, 0, 0});
 }
 
 TEST_CASE("hexfit: a torus") {
-  check_fit(shapes::torus(2.0, 0.7, 96, 48), "torus", 3000, {0.3, 0.005, 0.01, 0, 0});
+  check_fit(shapes::torus(2.0, 0.7, 96, 48), "torus", 3000, {0.45, 0.005, 0.01, 0, 0});
 }
 
 TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid") {
   // At the field's own size the plate's rims are cells wide: chains that would flatten
   // faces, or that pass through a vertex touching only one of the curve's two sides, are
   // not taken and curves whose vertices stay in poor hexes are released, so some rims are
-  // given up and every hex is valid (measured: min scaled Jacobian 0.20, Hausdorff 2.6 %,
-  // 5 of 12 curves).
+  // given up and every hex is valid (measured: min scaled Jacobian 0.20, Hausdorff 3.1 %,
+  // 5 of 12 curves; 2.6 % before the second polish slid the vertices near the rims).
   set_log_quiet(true);
   Summary summary;
   const auto plate = shapes::box(Vec3::Zero(), Vec3(4, 4, 0.2), 8);
@@ -103,7 +105,7 @@ TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid")
   CHECK(*std::min_element(sj.begin(), sj.end()) >= 0.1);
   CHECK(summary.at("hexfit.inverted").get<Index>() == 0);
   CHECK(summary.at("hexfit.feature_curves_captured").get<Index>() >= 4);
-  CHECK(summary.at("hexfit.hausdorff").get<double>() <= 0.03);
+  CHECK(summary.at("hexfit.hausdorff").get<double>() <= 0.035);
 }
 
 TEST_CASE("hexfit: two plates across a gap thinner than the cells: valid, a few vertices freed") {
