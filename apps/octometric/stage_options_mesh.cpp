@@ -107,8 +107,8 @@ void add_hex_fit_options(po::options_description& d, hexmesh::Options& o) {
   d.add_options()("hex.fit-max-iterations", value_of(o.fit_max_iterations),
                   "cap on the iterations of each optimisation phase of the body-fitted mesh");
   d.add_options()("hex.fit-quality-goal", value_of(o.fit_quality_goal),
-                  "the last optimisation phases raise every hex whose worst scaled Jacobian is "
-                  "below this, in (0, 1)");
+                  "the last polishes of the body-fitted mesh raise every hex whose worst scaled "
+                  "Jacobian is below this (in goals stepped by 0.2 from 0.3), in (0, 1)");
 }
 
 // TetGen's quality bound and the sizes it meshes at.

@@ -253,21 +253,24 @@ std::vector<Mat3> metric_targets(const HexMesh& mesh, const metric::MetricField&
 
 namespace {
 
-// polish_worst_hexes at the optimisation's goal, then at options.quality_goal if higher;
-// one report (the first's min_sj_before, the last's quality, the moves of both).
+// polish_worst_hexes at the optimisation's goal, then at goals raised by kGoalStep up to
+// options.quality_goal (0.3, 0.5, 0.65 for 0.65): a polish never lowers the worst hex, so
+// a higher goal's ladder, which holds a lower one's, never ends below it. One report
+// (the first's min_sj_before, the last's quality, the moves of all).
 OptimizeReport polish(BodyFit& fit, const VertexProjector& projector, const FitOptions& options) {
-  OptimizeReport report =
-      polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, options.optimize);
-  if (!(options.quality_goal > options.optimize.quality_goal)) return report;
-  OptimizeOptions stretch = options.optimize;
-  stretch.quality_goal = options.quality_goal;
-  const OptimizeReport more = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, stretch);
-  report.worst_iterations += more.worst_iterations;
-  report.vertex_updates += more.vertex_updates;
-  report.vertex_moves += more.vertex_moves;
-  report.min_sj_after = more.min_sj_after;
-  report.mean_sj_after = more.mean_sj_after;
-  report.seconds += more.seconds;
+  constexpr double kGoalStep = 0.2;
+  OptimizeOptions step = options.optimize;
+  OptimizeReport report = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, step);
+  while (options.quality_goal > step.quality_goal) {
+    step.quality_goal = std::min(step.quality_goal + kGoalStep, options.quality_goal);
+    const OptimizeReport more = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, step);
+    report.worst_iterations += more.worst_iterations;
+    report.vertex_updates += more.vertex_updates;
+    report.vertex_moves += more.vertex_moves;
+    report.min_sj_after = more.min_sj_after;
+    report.mean_sj_after = more.mean_sj_after;
+    report.seconds += more.seconds;
+  }
   return report;
 }
 

@@ -40,10 +40,10 @@ struct FitOptions {
   /// pillow()'s fraction for the buffer layer, in (0, 1).
   double buffer_fraction = 0.5;
   OptimizeOptions optimize;
-  /// After the polish at optimize.quality_goal, a second one raises the hexes below this
-  /// (when higher): a polish never lowers the mesh's worst hex, so the goal of the
-  /// optimisation itself stays low and the path to a valid mesh is not changed by it.
-  double quality_goal = 0.5;
+  /// After the polish at optimize.quality_goal, more polishes raise the hexes below goals
+  /// stepped up to this one (when higher). A polish never lowers the mesh's worst hex, so
+  /// the optimisation's own goal stays low and the path to a valid mesh does not change.
+  double quality_goal = 0.65;
   /// Metric lookups of the targets.
   metric::Interpolation interpolation = metric::Interpolation::log_euclidean;
 };

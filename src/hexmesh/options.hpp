@@ -134,7 +134,7 @@ struct Options {
   /// Cap on each optimisation phase's iterations (untangling, then smoothing).
   int fit_max_iterations = 200;
   /// The last polish raises every hex whose worst scaled Jacobian is below it, in (0, 1).
-  double fit_quality_goal = 0.5;
+  double fit_quality_goal = 0.65;
 
   /// The hex stage was asked for (grid, grid_from_field, refine or target_elements set):
   /// `octometric run` goes on to it.

@@ -80,13 +80,13 @@ TEST_CASE("hexfit: a cylinder, whose rims a staircase cannot follow without flat
 }
 
 TEST_CASE("hexfit: a sphere") {
-  // The second polish (hex.fit-quality-goal 0.5) lifts the worst hex past 0.3, where the
-  // first one stops (measured: 0.62).
-  check_fit(shapes::icosphere(1.0, 4), "sphere", 2000, {0.45, 0.005, 0.01, 0, 0});
+  // The polishes to hex.fit-quality-goal (0.65) lift the worst hex past 0.3, where the
+  // first one stops (measured: 0.658; the torus 0.650).
+  check_fit(shapes::icosphere(1.0, 4), "sphere", 2000, {0.6, 0.005, 0.01, 0, 0});
 }
 
 TEST_CASE("hexfit: a torus") {
-  check_fit(shapes::torus(2.0, 0.7, 96, 48), "torus", 3000, {0.45, 0.005, 0.01, 0, 0});
+  check_fit(shapes::torus(2.0, 0.7, 96, 48), "torus", 3000, {0.6, 0.005, 0.01, 0, 0});
 }
 
 TEST_CASE("hexfit: a thin plate one core hex thick, its rims cells wide: valid") {
