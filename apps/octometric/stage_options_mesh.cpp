@@ -109,6 +109,10 @@ void add_hex_fit_options(po::options_description& d, hexmesh::Options& o) {
   d.add_options()("hex.fit-quality-goal", value_of(o.fit_quality_goal),
                   "the last polishes of the body-fitted mesh raise every hex whose worst scaled "
                   "Jacobian is below this (in goals stepped by 0.2 from 0.3), in (0, 1)");
+  d.add_options()("hex.fit-quality-rounds", value_of(o.fit_quality_rounds),
+                  "guarded rounds on the hexes still below scaled Jacobian 0.3 after the "
+                  "polishes: features released or boundary vertices freed around them, each "
+                  "round kept only if the worst hex rose (0: none), in [0, 20]");
 }
 
 // TetGen's quality bound and the sizes it meshes at.

@@ -18,6 +18,7 @@ constexpr int kFreeRounds = 3;    // optimisations again after freeing boundary 
 constexpr int kLocalRings = 3;    // rings of hexes optimised again around the poor ones
 constexpr int kFreeRings = 6;     // the same after freeing boundary vertices (a wider untangling)
 constexpr Index kFreeAtMost = 8;  // inverted hexes freeing is tried on (or 0.1 % of the hexes)
+constexpr double kQualityBelow = 0.3;  // the quality rounds' hexes: below the acceptance bar
 
 Vec3 point(const HexMesh& mesh, Index v) {
   return mesh.V.row(v).transpose();
@@ -232,6 +233,48 @@ void validity_rounds(BodyFit& fit, Optimize&& optimize) {
   }
 }
 
+// Quality before features and the surface, guarded (body_fit.hpp, step 4): rounds on the
+// hexes still below kQualityBelow after the polishes. The features around them are
+// released, or when none is left there, the boundary vertices of a few of them freed; the
+// vertices within kFreeRings rings are optimised again (`optimize`) and the mesh polished
+// (`polish`), `rounds` times at most. A round is kept only when the worst hex rose, no hex is
+// inverted and no freed vertex wandered off; otherwise it is undone and the rounds end. Returns the
+// rounds kept.
+template <typename Optimize, typename Polish>
+int quality_rounds(BodyFit& fit, int rounds, Optimize&& optimize, Polish&& polish) {
+  double worst = fit.polish.min_sj_after;
+  if (!(worst > 0)) return 0;  // hexes left inverted: the fit fails, nothing to raise
+  const VertexHexes around = vertex_hexes(fit.mesh);
+  int kept_rounds = 0;
+  for (int round = 0; round < rounds; ++round) {
+    const std::vector<Index> poor = hexes_at_most(fit.mesh, kQualityBelow);
+    if (poor.empty()) break;
+    const Points kept = fit.mesh.V;
+    const BoundaryFit kept_boundary = fit.boundary;
+    if (release_features(fit.mesh, around, poor, fit.boundary) == 0 &&
+        (Index(poor.size()) > local_repair_limit(fit.mesh) ||
+         free_boundary(fit.mesh, poor, fit.boundary) == 0))
+      break;
+    const OptimizeReport r = optimize(around, poor, kFreeRings);
+    fit.optimize.vertex_updates += r.vertex_updates;
+    const OptimizeReport p = polish();
+    if (r.inverted_after == 0 && p.min_sj_after > worst &&
+        !freed_too_far(fit.mesh, around, kept, kept_boundary.role, fit.boundary.role)) {
+      worst = p.min_sj_after;
+      fit.polish.min_sj_after = p.min_sj_after;
+      fit.polish.mean_sj_after = p.mean_sj_after;
+      fit.polish.vertex_moves += p.vertex_moves;
+      fit.polish.vertex_updates += p.vertex_updates;
+      ++kept_rounds;
+      continue;
+    }
+    fit.mesh.V = kept;  // the worst hex did not rise, or the round broke something: undone
+    fit.boundary = kept_boundary;
+    break;
+  }
+  return kept_rounds;
+}
+
 }  // namespace
 
 std::vector<Mat3> metric_targets(const HexMesh& mesh, const metric::MetricField& field,
@@ -319,6 +362,14 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
                           &projector, targets, options.optimize);
   });
   fit.polish = polish(fit, projector, options);
+  fit.quality_rounds = quality_rounds(
+      fit, options.quality_rounds,
+      [&](const VertexHexes& around, const std::vector<Index>& poor, int rings) {
+        return optimize_hexes(fit.mesh,
+                              local_roles(fit.mesh, around, fit.boundary.role, poor, rings),
+                              &projector, targets, options.optimize);
+      },
+      [&] { return polish(fit, projector, options); });
   for (size_t c = 0; c < features.curves.size(); ++c)
     if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {
       --fit.boundary.curves_captured;

@@ -22,8 +22,12 @@
 //     the hexes), have their boundary vertices set free (off the surface, the last resort;
 //     when all of them are free already, those of the hexes sharing a vertex with them),
 //     three times at most, a round kept only if it leaves fewer inverted, or as few and
-//     fewer below 0.05. Last, polish_worst_hexes: joint max–min steps of the corners of
-//     the hexes still below the quality goal.
+//     fewer below 0.05. Then polish_worst_hexes: joint max–min steps of the corners of
+//     the hexes still below 0.3, then below goals stepped up to quality_goal. Last,
+//     quality before features, guarded: around the hexes still below 0.3, features are
+//     released (or, with none left there, the boundary vertices of a few freed), the
+//     vertices near them optimised again and the mesh polished; a round is kept only when
+//     the worst hex rose, quality_rounds at most.
 #include <cstdint>
 #include <vector>
 
@@ -44,6 +48,8 @@ struct FitOptions {
   /// stepped up to this one (when higher). A polish never lowers the mesh's worst hex, so
   /// the optimisation's own goal stays low and the path to a valid mesh does not change.
   double quality_goal = 0.65;
+  /// Guarded rounds on the hexes still below 0.3 after the polishes, at most (0: none).
+  int quality_rounds = 3;
   /// Metric lookups of the targets.
   metric::Interpolation interpolation = metric::Interpolation::log_euclidean;
 };
@@ -56,7 +62,8 @@ struct BodyFit {
   PillowReport buffer;
   BoundaryFit boundary;
   OptimizeReport optimize;
-  OptimizeReport polish;  ///< the polishes after the validity rounds, as one
+  OptimizeReport polish;   ///< the polishes after the validity rounds, as one
+  int quality_rounds = 0;  ///< guarded rounds on the hexes still poor after them, kept
   double core_s = 0, buffer_s = 0, projection_s = 0, optimize_s = 0;
 };
 

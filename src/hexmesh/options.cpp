@@ -81,6 +81,8 @@ void Options::validate() const {
   if (fit_max_iterations < 1) bad("fit-max-iterations", fit_max_iterations, ">= 1");
   if (!(fit_quality_goal > 0 && fit_quality_goal < 1))
     bad("fit-quality-goal", fit_quality_goal, "in (0, 1)");
+  if (fit_quality_rounds < 0 || fit_quality_rounds > 20)
+    bad("fit-quality-rounds", fit_quality_rounds, "in [0, 20]");
   if (!(length_intervals >= 1 && length_intervals <= kMaxIntervals))
     bad("length-intervals", length_intervals, "in [1, " + std::to_string(kMaxIntervals) + "]");
 }

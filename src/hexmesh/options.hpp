@@ -135,6 +135,8 @@ struct Options {
   int fit_max_iterations = 200;
   /// The last polish raises every hex whose worst scaled Jacobian is below it, in (0, 1).
   double fit_quality_goal = 0.65;
+  /// Guarded rounds that trade features and surface for the worst hex (body_fit.hpp), in [0, 20].
+  int fit_quality_rounds = 3;
 
   /// The hex stage was asked for (grid, grid_from_field, refine or target_elements set):
   /// `octometric run` goes on to it.

@@ -16,6 +16,7 @@ hexmesh::FitOptions fit_options(const hexmesh::Options& o) {
   f.buffer_fraction = o.fit_buffer_fraction;
   f.optimize.max_iterations = o.fit_max_iterations;
   f.quality_goal = o.fit_quality_goal;
+  f.quality_rounds = o.fit_quality_rounds;
   f.interpolation = o.interpolation;
   return f;
 }
@@ -101,6 +102,7 @@ void HexFitStage::record(Summary& summary) const {
   summary.set("hexfit.vertex_updates", f.optimize.vertex_updates);
   summary.set("hexfit.polish_min_scaled_jacobian_before", f.polish.min_sj_before);
   summary.set("hexfit.polish_moves", f.polish.vertex_moves);
+  summary.set("hexfit.quality_rounds", f.quality_rounds);
   summary.set("timing.hexfit_core_s", f.core_s);
   summary.set("timing.hexfit_buffer_s", f.buffer_s);
   summary.set("timing.hexfit_projection_s", f.projection_s);

@@ -182,6 +182,7 @@ TEST_CASE("hexmesh: options — defaults valid, bad values name their key, names
   fails([](Options& b) { b.max_hexes = 0; }, "max-hexes");
   fails([](Options& b) { b.fit_quality_goal = 0; }, "fit-quality-goal");
   fails([](Options& b) { b.fit_quality_goal = 1; }, "fit-quality-goal");
+  fails([](Options& b) { b.fit_quality_rounds = -1; }, "fit-quality-rounds");
   fails([](Options& b) { b.refine = 1, b.margin = 2.5; }, "margin");  // of the 5³ coarse grid
   for (auto t : {InsideTest::centroid, InsideTest::corners})
     CHECK(parse_inside_test(to_string(t)) == t);

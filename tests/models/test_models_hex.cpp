@@ -75,7 +75,7 @@ TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted he
   set_log_quiet(true);
   const auto names = model_names();
   const Stopwatch all;
-  int fitted = 0, refused = 0, lifted = 0;
+  int fitted = 0, refused = 0, lifted = 0, rounds = 0;
   for (const std::string& name : names) {
     INFO(name);
     pipeline::PipelineOptions options;
@@ -100,6 +100,10 @@ TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted he
       CHECK(polish.min_sj_after >= polish.min_sj_before);
       CHECK(polish.min_sj_after == worst);
       lifted += polish.min_sj_after > polish.min_sj_before;
+      // The guarded quality rounds after the polishes, kept only where they raised the
+      // worst hex, are kept on some models (measured 2026-12-25, third session: 7 of 16,
+      // e.g. the bunny 0.196 -> 0.465, pump_bottom 0.094 -> 0.328).
+      rounds += run.hexfit->fit.quality_rounds > 0;
       ++fitted;
       WARN(name << ": " << sj.size() << " hexes, min scaled Jacobian " << worst << ", Hausdorff "
                 << run.hexfit->relative(run.hexfit->hausdorff.hausdorff) << ", " << watch.seconds()
@@ -113,5 +117,6 @@ TEST_CASE("every closed shared model gets a body-fitted mesh with no inverted he
   CHECK(fitted == 16);  // the 15 closed models and the 1.55M-triangle horse
   CHECK(refused == 3);  // motor_dirty, spider_degenerate, bunny_scan_open
   CHECK(lifted > 0);
+  CHECK(rounds > 0);
   WARN("all models: " << all.seconds() << " s");
 }
