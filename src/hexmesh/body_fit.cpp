@@ -304,7 +304,9 @@ OptimizeReport polish(BodyFit& fit, const VertexProjector& projector, const FitO
   constexpr double kGoalStep = 0.2;
   OptimizeOptions step = options.optimize;
   OptimizeReport report = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, step);
-  while (options.quality_goal > step.quality_goal) {
+  // With hexes left inverted the fit fails: the higher goals would only spend time (every
+  // hex of a tangled mesh is below them).
+  while (report.min_sj_after > 0 && options.quality_goal > step.quality_goal) {
     step.quality_goal = std::min(step.quality_goal + kGoalStep, options.quality_goal);
     const OptimizeReport more = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, step);
     report.worst_iterations += more.worst_iterations;
