@@ -233,6 +233,16 @@ void validity_rounds(BodyFit& fit, Optimize&& optimize) {
   }
 }
 
+// A later polish's report folded into the first's: its quality, the work of both.
+void absorb(OptimizeReport& report, const OptimizeReport& more) {
+  report.worst_iterations += more.worst_iterations;
+  report.vertex_updates += more.vertex_updates;
+  report.vertex_moves += more.vertex_moves;
+  report.min_sj_after = more.min_sj_after;
+  report.mean_sj_after = more.mean_sj_after;
+  report.seconds += more.seconds;
+}
+
 // Quality before features and the surface, guarded (body_fit.hpp, step 4): rounds on the
 // hexes still below kQualityBelow after the polishes. The features around them are
 // released, or when none is left there, the boundary vertices of a few of them freed; the
@@ -261,10 +271,7 @@ int quality_rounds(BodyFit& fit, int rounds, Optimize&& optimize, Polish&& polis
     if (r.inverted_after == 0 && p.min_sj_after > worst &&
         !freed_too_far(fit.mesh, around, kept, kept_boundary.role, fit.boundary.role)) {
       worst = p.min_sj_after;
-      fit.polish.min_sj_after = p.min_sj_after;
-      fit.polish.mean_sj_after = p.mean_sj_after;
-      fit.polish.vertex_moves += p.vertex_moves;
-      fit.polish.vertex_updates += p.vertex_updates;
+      absorb(fit.polish, p);
       ++kept_rounds;
       continue;
     }
@@ -308,13 +315,7 @@ OptimizeReport polish(BodyFit& fit, const VertexProjector& projector, const FitO
   // hex of a tangled mesh is below them).
   while (report.min_sj_after > 0 && options.quality_goal > step.quality_goal) {
     step.quality_goal = std::min(step.quality_goal + kGoalStep, options.quality_goal);
-    const OptimizeReport more = polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, step);
-    report.worst_iterations += more.worst_iterations;
-    report.vertex_updates += more.vertex_updates;
-    report.vertex_moves += more.vertex_moves;
-    report.min_sj_after = more.min_sj_after;
-    report.mean_sj_after = more.mean_sj_after;
-    report.seconds += more.seconds;
+    absorb(report, polish_worst_hexes(fit.mesh, fit.boundary.role, &projector, step));
   }
   return report;
 }
@@ -359,19 +360,15 @@ BodyFit fit_body(const HexMesh& mesh, const std::vector<std::uint8_t>& inside,
   clock.restart();
   const SurfaceProjector projector(bvh, features, fit.boundary, patches);
   fit.optimize = optimize_hexes(fit.mesh, fit.boundary.role, &projector, targets, options.optimize);
-  validity_rounds(fit, [&](const VertexHexes& around, const std::vector<Index>& poor, int rings) {
+  const auto optimize_near = [&](const VertexHexes& around, const std::vector<Index>& poor,
+                                 int rings) {
     return optimize_hexes(fit.mesh, local_roles(fit.mesh, around, fit.boundary.role, poor, rings),
                           &projector, targets, options.optimize);
-  });
+  };
+  validity_rounds(fit, optimize_near);
   fit.polish = polish(fit, projector, options);
-  fit.quality_rounds = quality_rounds(
-      fit, options.quality_rounds,
-      [&](const VertexHexes& around, const std::vector<Index>& poor, int rings) {
-        return optimize_hexes(fit.mesh,
-                              local_roles(fit.mesh, around, fit.boundary.role, poor, rings),
-                              &projector, targets, options.optimize);
-      },
-      [&] { return polish(fit, projector, options); });
+  fit.quality_rounds = quality_rounds(fit, options.quality_rounds, optimize_near,
+                                      [&] { return polish(fit, projector, options); });
   for (size_t c = 0; c < features.curves.size(); ++c)
     if (fit.boundary.captured[c] && fit.boundary.dropped_curve[c]) {
       --fit.boundary.curves_captured;
